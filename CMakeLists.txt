@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.16)
+project(gisym VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GISYM_BUILD_TESTS "Build the C++ unit tests" ON)
+
+# Dependencies: all from Debian 12's packages (scripts/setup installs them).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Spectra REQUIRED)
+find_package(OpenMesh REQUIRED)           # no version file is shipped: no version argument
+find_package(CGAL REQUIRED)
+include(CGAL_Eigen3_support)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+find_package(FlannHeaders REQUIRED)      # FLANN's C++ API is header-only
+find_package(Cholmod REQUIRED)           # SuiteSparse 5.12 ships no CMake config
+
+# Shared, so that consumers of the installed package need only Eigen (the rest stays private).
+add_library(gisym SHARED
+  src/read_mesh.cpp
+  src/validate_mesh.cpp
+  src/laplacian.cpp
+  src/laplace_spectrum.cpp
+  src/restricted_signature.cpp
+  src/nearest_neighbors.cpp
+  src/sign_sequence.cpp
+  src/negative_eigenfunctions.cpp
+  src/symmetry_detection.cpp
+  src/correspondence.cpp
+  src/detector.cpp
+  src/options.cpp
+  src/report.cpp
+)
+add_library(gisym::gisym ALIAS gisym)
+target_include_directories(gisym PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(gisym
+  PUBLIC Eigen3::Eigen
+  PRIVATE Spectra::Spectra OpenMeshCore CGAL::CGAL CGAL::Eigen3_support
+          gisym_flann_headers gisym_cholmod)
+target_compile_definitions(gisym PRIVATE GISYM_VERSION="${PROJECT_VERSION}")
+set_target_properties(gisym PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(gisym_cli src/cli/main.cpp)
+set_target_properties(gisym_cli PROPERTIES OUTPUT_NAME gisym)
+target_link_libraries(gisym_cli PRIVATE gisym)
+target_compile_definitions(gisym_cli PRIVATE GISYM_VERSION="${PROJECT_VERSION}")
+
+if(GISYM_BUILD_TESTS)
+  enable_testing()
+  add_executable(gisym_unit_tests tests/unit_tests.cpp)
+  target_link_libraries(gisym_unit_tests PRIVATE gisym)
+  add_test(NAME unit_tests COMMAND gisym_unit_tests)
+endif()
+
+# Install and export gisym::gisym so that other projects can find_package(gisym).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(gisym_cli PROPERTIES INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+install(TARGETS gisym gisym_cli EXPORT gisymTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/gisym DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT gisymTargets NAMESPACE gisym:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gisym)
+configure_package_config_file(cmake/gisymConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/gisymConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gisym)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/gisymConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gisymConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/gisymConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gisym)

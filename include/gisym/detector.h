@@ -1,0 +1,90 @@
+// The whole pipeline as one stateful solver: read -> validate -> Laplacian -> spectrum ->
+// signature -> detection -> correspondences. Every stage is also callable on its own.
+#pragma once
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gisym/laplace_spectrum.h"
+#include "gisym/read_mesh.h"
+#include "gisym/symmetry_detection.h"
+#include "gisym/validate_mesh.h"
+
+namespace gisym {
+
+enum class LaplacianKind { Belkin, Cotan };
+
+// Every field is an option of `gisym detect`; its default is defined here and nowhere else.
+struct DetectOptions {
+  // The discrete Laplacian: Belkin-Sun-Wang (the paper's) or cotangent.
+  LaplacianKind laplacian = LaplacianKind::Belkin;
+  // Belkin-Sun-Wang kernel width h = belkin_hs * mean edge length (its authors' default: 2).
+  double belkin_hs = 2.0;
+  // Belkin-Sun-Wang cut-off radius, in units of h (its authors' default: 3).
+  double belkin_rho = 3.0;
+  // Eigenpairs computed first (the constant one included); more are computed while fewer than
+  // `dims` non-repeated ones are found.
+  int eigenpairs = 30;
+  // d: the number of non-repeated eigenvalues in the restricted signature (the paper's 15).
+  int dims = 15;
+  // Relative gap below which neighbouring eigenvalues count as repeated (paper, section 5).
+  double repeat_tolerance = 0.02;
+  // Spectral shift of the shift-invert eigensolver, on the mesh scaled to area 1.
+  double shift = -1e-2;
+  // The sums of sections 4-4.2 run over at most this many (evenly strided) vertices.
+  int samples = 5000;
+  // On a mesh of several connected components, use the largest (by area) and map the other
+  // vertices to themselves; without it such a mesh is refused.
+  bool largest_component = false;
+  DetectionOptions detection;
+};
+
+// One reported symmetry.
+struct Symmetry {
+  int candidate = 0;          // index into DetectionResult::candidates
+  SignSequence signs;
+  double energy = 0, score = 0, consistency = 0;
+  Eigen::VectorXi map;        // #V of the input: map[i] is the image of input vertex i
+  double fixed_share = 0;     // share of vertices with map[i] == i
+  double involution_share = 0;  // share of vertices with map[map[i]] == i
+};
+
+// Everything a run found and measured, for the report.
+struct DetectReport {
+  std::string mesh_path;
+  ReadInfo read;
+  MeshInfo mesh;
+  int used_vertices = 0;            // vertices in the processed component
+  bool used_largest_component = false;
+  Eigen::VectorXd eigenvalues;      // of the area-1 mesh, ascending, the constant one first
+  SpectrumInfo spectrum;
+  std::vector<int> repeated;        // eigenvalue indices dropped as repeated
+  std::vector<int> signature;       // eigenvalue indices of the restricted signature's coordinates
+  DetectionResult detection;
+  std::vector<Symmetry> symmetries;  // best first
+  std::vector<std::pair<std::string, double>> timings;  // stage -> seconds
+};
+
+class Detector {
+ public:
+  explicit Detector(DetectOptions options = {}) : options_(std::move(options)) {}
+  const DetectOptions& options() const { return options_; }
+
+  // Progress messages of long stages (one line each, no newline).
+  void set_progress(std::function<void(const std::string&)> progress) { progress_ = std::move(progress); }
+
+  // Runs every stage on the mesh file `path`. Throws gisym::Error.
+  DetectReport run(const std::string& path) const;
+
+  // Runs every stage after reading: V, F as read from `path` (used in messages only).
+  DetectReport run(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                   const ReadInfo& read = {}) const;
+
+ private:
+  DetectOptions options_;
+  std::function<void(const std::string&)> progress_;
+};
+
+}  // namespace gisym

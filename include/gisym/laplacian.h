@@ -1,0 +1,26 @@
+// Stage 2: discrete Laplace-Beltrami operators. Both give the generalised eigenproblem
+//   K phi = lambda M phi,  K symmetric positive semidefinite (the stiffness, minus the paper's M),
+//   M = diag(A) the lumped mass (A_i = a third of the area of the faces around vertex i).
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+namespace gisym {
+
+// The lumped (barycentric) vertex areas A (#V): a third of the area of the incident faces.
+Eigen::VectorXd vertex_areas(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+
+// Belkin-Sun-Wang mesh Laplacian (SoCG 2008) with its authors' constants: kernel width
+// h = hs * mean edge length, pairs of vertices closer than rho * h (Euclidean) interact with
+//   W_ij = exp(-d_ij^2 / h^2) * 4 / (pi h^4) * A_i * A_j,   K = diag(sum_j W_ij) - W.
+// Inputs: V (#V x 3), F (#F x 3). Outputs: K (#V x #V, symmetric PSD), A (#V).
+// Units: eigenvalues in 1 / length^2 (scale the mesh to area 1 first for scale-free values).
+void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho,
+                      Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A);
+
+// Cotangent Laplacian (Pinkall-Polthier): K_ij = -(cot a_ij + cot b_ij) / 2, K_ii = -sum_j K_ij.
+// Outputs K (#V x #V, symmetric PSD on Delaunay-like meshes) and the lumped areas A (#V).
+void cotan_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::SparseMatrix<double>& K,
+                     Eigen::VectorXd& A);
+
+}  // namespace gisym

@@ -1,0 +1,30 @@
+// Exact nearest neighbours in a signature space: a small wrapper around FLANN's single kd-tree.
+#pragma once
+#include <Eigen/Core>
+#include <memory>
+
+namespace gisym {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+class NearestNeighbors {
+ public:
+  // Builds an exact kd-tree over the rows of `points` (n x dim). The points are copied.
+  explicit NearestNeighbors(const RowMatrix& points);
+  ~NearestNeighbors();
+  NearestNeighbors(const NearestNeighbors&) = delete;
+  NearestNeighbors& operator=(const NearestNeighbors&) = delete;
+
+  // For each row of `queries` (m x dim): the index of the nearest point and its squared distance.
+  // Ties go to the lower index, so results do not depend on the tree's layout.
+  void nearest(const RowMatrix& queries, Eigen::VectorXi& index, Eigen::VectorXd& squared_distance) const;
+
+  // All points within `radius` (Euclidean) of row q of `queries`, for every q: neighbours[q].
+  void within(const RowMatrix& queries, double radius, std::vector<std::vector<int>>& neighbours) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gisym

@@ -1,0 +1,22 @@
+// The options of `gisym detect`, described once: the CLI parses and prints them from this table
+// and the report records them from it. Defaults live in the DetectOptions structs.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gisym/detector.h"
+
+namespace gisym {
+
+struct OptionSpec {
+  std::string name;         // without the leading "--"
+  std::string value_name;   // empty for a flag
+  std::string help;
+  std::function<std::string(const DetectOptions&)> get;                 // the value as text
+  std::function<void(DetectOptions&, const std::string& value)> set;    // throws std::invalid_argument
+};
+
+const std::vector<OptionSpec>& detect_option_specs();
+
+}  // namespace gisym

@@ -1,0 +1,18 @@
+// Stage 8: the outputs of `gisym detect`: report.json and one symmetry-<k>.txt per symmetry.
+#pragma once
+#include <string>
+
+#include "gisym/detector.h"
+
+namespace gisym {
+
+// The report as JSON text (see README.md, "Output formats").
+std::string report_json(const DetectReport& report, const DetectOptions& options);
+
+// Writes report.json and symmetry-<k>.txt into `dir` (created if missing). Each file is written
+// to a temporary name and renamed, and stale symmetry-*.txt files from earlier runs are removed
+// only after the new files are in place, so a failed run never leaves a half-written file.
+// Throws gisym::Error (Computation, stage "write") on I/O failure.
+void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options);
+
+}  // namespace gisym

@@ -1,0 +1,66 @@
+// Stage 5b: candidate sign sequences, their refinement and their ranking.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "gisym/negative_eigenfunctions.h"
+#include "gisym/sign_sequence.h"
+
+namespace gisym {
+
+// Every field is an option of `gisym detect`; its default is defined here and nowhere else.
+struct DetectionOptions {
+  // Normalised E_i at or below which eigenfunction i is potentially negative (paper, 4.1).
+  double negative_threshold = 0.25;
+  // Normalised E_ij and E_ji both above this: i and j are coupled (paper, 4.2).
+  double coupling_threshold = 0.25;
+  // A candidate is a symmetry when its score E(S) / identity_energy(S) is at most this.
+  double max_score = 0.35;
+  // Rank candidates by the normalised score (true) or, as the paper does, by the raw E(S).
+  bool rank_by_score = true;
+  // At most this many symmetries are reported.
+  int max_symmetries = 4;
+  // The first this many signature coordinates are searched exhaustively (2^n sequences) for
+  // seeds, which sign refinement then extends to all d coordinates. 0 turns seeding off.
+  int seed_dims = 8;
+  // How many of the best seeds are refined.
+  int seed_count = 6;
+  // Sign refinement: at most this many rounds of "map from the signs, then signs from the map".
+  int refine_iterations = 8;
+  // Also rank all 2^d sequences on a subsample (section 4's exhaustive search; slow for d > 16).
+  bool exhaustive = false;
+  // Vertices in the exhaustive search's subsample.
+  int exhaustive_samples = 400;
+};
+
+// One candidate sign sequence and how it scored.
+struct Candidate {
+  SignSequence signs;
+  std::string source;       // "paper-group", "paper-composition", "seed", "exhaustive" (+ "+refined")
+  double energy = 0;        // E(S), area-weighted
+  double identity = 0;      // identity_energy(S)
+  double score = 1;         // energy / identity: 0 exact symmetry, ~1 no better than the identity
+  double consistency = 0;   // mean over coordinates of S_i <phi_i, phi_i o T>: 1 when the map agrees
+  bool kept = false;        // reported as a symmetry
+};
+
+struct DetectionResult {
+  std::vector<EigenfunctionTest> eigenfunctions;
+  std::vector<CouplingTest> couplings;
+  std::vector<std::vector<int>> groups;
+  std::vector<Candidate> candidates;   // distinct sequences, best score first
+  std::vector<int> symmetries;         // indices into candidates of the kept ones, best first
+};
+
+// Runs sections 4.1 and 4.2 (negative eigenfunctions, coupling, groups), makes candidates from
+// the groups, their compositions, low-dimensional seeds and (optionally) the exhaustive search,
+// refines every candidate's signs against the map it induces, and ranks them by score.
+// signature: #V x d; weights: per-vertex areas (sum 1); queries: the vertices the sums run over.
+DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
+                                  const std::vector<int>& queries, const DetectionOptions& options);
+
+// A deterministic subsample of at most `count` of the vertices 0..n-1 (evenly strided).
+std::vector<int> sample_vertices(int n, int count);
+
+}  // namespace gisym

@@ -1,0 +1,41 @@
+// Stage 1b: validate a mesh and prepare it for the spectral stages.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace gisym {
+
+// Facts about a mesh, for the report.
+struct MeshInfo {
+  int vertices = 0;                // #V of the input
+  int faces = 0;                   // #F of the input, before dropping degenerate faces
+  int degenerate_faces = 0;        // faces dropped: zero area or repeated corners
+  int unreferenced_vertices = 0;   // vertices that no face uses (they map to themselves)
+  int components = 0;              // connected components among the referenced vertices
+  double area = 0;                 // total surface area, in the input's units squared
+};
+
+// Per-vertex connected-component labels over the faces F (edges shared by faces connect
+// vertices); unreferenced vertices get label -1. Labels are 0.., ordered by first vertex.
+// Returns the number of components.
+int connected_components(int num_vertices, const Eigen::MatrixXi& F, Eigen::VectorXi& labels);
+
+// Checks V, F for: finite coordinates, face indices in range, at least one non-degenerate face.
+// Drops degenerate faces from F (zero area relative to the mesh scale, or a repeated corner).
+// Throws gisym::Error (Input) naming `file` and the problem. Fills `info`.
+void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::MatrixXi& F, MeshInfo& info);
+
+// Keeps the component `label` of `labels`: Vc, Fc are the sub-mesh and `to_input[k]` is the
+// input index of sub-mesh vertex k.
+void extract_component(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXi& labels,
+                       int label, Eigen::MatrixXd& Vc, Eigen::MatrixXi& Fc, Eigen::VectorXi& to_input);
+
+// The label of the component with the largest area.
+int largest_component(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXi& labels,
+                      int num_components);
+
+// Total area of the triangles F on V.
+double surface_area(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+
+}  // namespace gisym

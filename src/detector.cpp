@@ -1,0 +1,134 @@
+#include "gisym/detector.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "gisym/correspondence.h"
+#include "gisym/error.h"
+#include "gisym/laplacian.h"
+#include "gisym/restricted_signature.h"
+
+namespace gisym {
+namespace {
+
+class StageTimer {
+ public:
+  explicit StageTimer(std::vector<std::pair<std::string, double>>& timings) : timings_(timings) {}
+  void done(const std::string& stage) {
+    const auto now = std::chrono::steady_clock::now();
+    timings_.emplace_back(stage, std::chrono::duration<double>(now - start_).count());
+    start_ = now;
+  }
+
+ private:
+  std::vector<std::pair<std::string, double>>& timings_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+DetectReport Detector::run(const std::string& path) const {
+  std::vector<std::pair<std::string, double>> read_timing;
+  StageTimer timer(read_timing);
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  ReadInfo read;
+  read_mesh(path, V, F, &read);
+  timer.done("read");
+  DetectReport report = run(path, V, F, read);
+  report.timings.insert(report.timings.begin(), read_timing.front());
+  return report;
+}
+
+DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in, const Eigen::MatrixXi& F_in,
+                           const ReadInfo& read) const {
+  const DetectOptions& o = options_;
+  auto progress = [&](const std::string& m) {
+    if (progress_) progress_(m);
+  };
+  if (o.dims < 1) throw Error(ErrorKind::Computation, "options: dims must be at least 1");
+  DetectReport report;
+  report.mesh_path = path;
+  report.read = read;
+  StageTimer timer(report.timings);
+
+  // 1. Validate; keep one component; scale to area 1 (makes every threshold scale-free).
+  Eigen::MatrixXi F_all = F_in;
+  validate_mesh(path, V_in, F_all, report.mesh);
+  if (report.mesh.components > 1 && !o.largest_component)
+    throw input_error(path, "has " + std::to_string(report.mesh.components) +
+                                " connected components (use --largest-component to process the largest)");
+  Eigen::VectorXi labels;
+  const int components = connected_components(static_cast<int>(V_in.rows()), F_all, labels);
+  const int keep = largest_component(V_in, F_all, labels, components);
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  Eigen::VectorXi to_input;
+  extract_component(V_in, F_all, labels, keep, V, F, to_input);
+  report.used_largest_component = components > 1;
+  report.used_vertices = static_cast<int>(V.rows());
+  const int needed = o.dims + 3;
+  if (V.rows() < needed)
+    throw input_error(path, "has " + std::to_string(V.rows()) + " usable vertices; at least " +
+                                std::to_string(needed) + " are needed for " + std::to_string(o.dims) + " eigenpairs");
+  const Eigen::RowVector3d centroid = V.colwise().mean();
+  V = (V.rowwise() - centroid) / std::sqrt(surface_area(V, F));
+  timer.done("validate");
+
+  // 2. Laplacian.
+  progress("Laplacian (" + std::string(o.laplacian == LaplacianKind::Belkin ? "belkin" : "cotan") + ") on " +
+           std::to_string(V.rows()) + " vertices");
+  Eigen::SparseMatrix<double> K;
+  Eigen::VectorXd A;
+  if (o.laplacian == LaplacianKind::Belkin)
+    belkin_laplacian(V, F, o.belkin_hs, o.belkin_rho, K, A);
+  else
+    cotan_laplacian(V, F, K, A);
+  timer.done("laplacian");
+
+  // 3. Spectrum: more eigenpairs while fewer than d non-repeated ones are found.
+  const int n = static_cast<int>(V.rows());
+  int count = std::min(std::max(o.eigenpairs, o.dims + 2), n - 1);
+  Eigen::MatrixXd evecs;
+  for (;;) {
+    progress("eigensolve: " + std::to_string(count) + " eigenpairs");
+    laplace_spectrum(K, A, count, o.shift, report.eigenvalues, evecs, &report.spectrum);
+    report.signature = non_repeated_eigenvalues(report.eigenvalues, o.repeat_tolerance, o.dims, &report.repeated);
+    if (static_cast<int>(report.signature.size()) >= o.dims || count >= n - 1) break;
+    count = std::min(count + o.dims, n - 1);
+  }
+  if (report.signature.empty())
+    throw computation_error("signature", "no non-repeated eigenvalue among the first " + std::to_string(count));
+  timer.done("eigensolve");
+
+  // 4. Restricted GPS.
+  const Eigen::MatrixXd s = restricted_signature(report.eigenvalues, evecs, report.signature);
+  timer.done("signature");
+
+  // 5. Detection.
+  progress("detection: d = " + std::to_string(s.cols()));
+  const std::vector<int> queries = sample_vertices(n, o.samples);
+  report.detection = detect_symmetries(s, A, queries, o.detection);
+  timer.done("detection");
+
+  // 6. Correspondences for every vertex, in the input's own vertex order.
+  for (const int k : report.detection.symmetries) {
+    const Candidate& c = report.detection.candidates[static_cast<size_t>(k)];
+    Symmetry sym;
+    sym.candidate = k;
+    sym.signs = c.signs;
+    sym.energy = c.energy;
+    sym.score = c.score;
+    sym.consistency = c.consistency;
+    const Eigen::VectorXi local = symmetry_correspondence(s, c.signs);
+    sym.map = Eigen::VectorXi::LinSpaced(V_in.rows(), 0, static_cast<int>(V_in.rows()) - 1);
+    for (Eigen::Index v = 0; v < local.size(); ++v) sym.map[to_input[v]] = to_input[local[v]];
+    sym.fixed_share = fixed_share(local);  // over the processed component
+    sym.involution_share = involution_share(local);
+    report.symmetries.push_back(std::move(sym));
+  }
+  timer.done("correspondence");
+  return report;
+}
+
+}  // namespace gisym

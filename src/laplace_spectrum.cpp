@@ -1,0 +1,91 @@
+#include "gisym/laplace_spectrum.h"
+
+#include <Eigen/CholmodSupport>
+#include <Spectra/SymEigsSolver.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "gisym/error.h"
+
+namespace gisym {
+namespace {
+
+// The shift-inverted operator of the generalised problem, made symmetric with M^(1/2):
+//   y = M^(1/2) (K - shift M)^(-1) M^(1/2) x,
+// whose largest eigenvalues nu give the eigenvalues of K phi = lambda M phi nearest the shift,
+// lambda = shift + 1 / nu, with phi = M^(-1/2) y. One Cholesky factorisation serves every solve.
+class ShiftInvertOperator {
+ public:
+  using Scalar = double;
+  ShiftInvertOperator(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& A, double shift)
+      : sqrt_mass_(A.cwiseSqrt()) {
+    Eigen::SparseMatrix<double> shifted = K;
+    for (Eigen::Index i = 0; i < A.size(); ++i) shifted.coeffRef(i, i) -= shift * A[i];
+    solver_.compute(shifted);
+  }
+  bool ok() const { return solver_.info() == Eigen::Success; }
+  Eigen::Index rows() const { return sqrt_mass_.size(); }
+  Eigen::Index cols() const { return sqrt_mass_.size(); }
+  void perform_op(const double* x_in, double* y_out) const {
+    const Eigen::Map<const Eigen::VectorXd> x(x_in, rows());
+    Eigen::Map<Eigen::VectorXd> y(y_out, rows());
+    y = sqrt_mass_.cwiseProduct(solver_.solve(sqrt_mass_.cwiseProduct(x)));
+  }
+
+ private:
+  Eigen::VectorXd sqrt_mass_;
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver_;
+};
+
+}  // namespace
+
+void laplace_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& A, int count, double shift,
+                      Eigen::VectorXd& evals, Eigen::MatrixXd& evecs, SpectrumInfo* info) {
+  const Eigen::Index n = K.rows();
+  if (count < 1 || count >= n) throw computation_error("eigensolve", "cannot compute " + std::to_string(count) +
+                                                          " eigenpairs of a " + std::to_string(n) + "-vertex mesh");
+  if ((A.array() <= 0).any()) throw computation_error("eigensolve", "a vertex has no area");
+  if (shift >= 0) throw computation_error("eigensolve", "the shift must be negative");
+  ShiftInvertOperator op(K, A, shift);
+  if (!op.ok()) throw computation_error("eigensolve", "the Cholesky factorisation of K - shift*M failed");
+
+  const Eigen::Index ncv = std::min<Eigen::Index>(n, std::max<Eigen::Index>(2 * count + 1, count + 20));
+  Spectra::SymEigsSolver<ShiftInvertOperator> eigs(op, count, ncv);
+  eigs.init();  // Spectra's fixed-seed start vector: runs are reproducible
+  eigs.compute(Spectra::SortRule::LargestAlge, 1000, 1e-10);
+  if (eigs.info() != Spectra::CompInfo::Successful)
+    throw computation_error("eigensolve", "Spectra did not converge for " + std::to_string(count) + " eigenpairs");
+
+  const Eigen::VectorXd nu = eigs.eigenvalues();
+  const Eigen::MatrixXd y = eigs.eigenvectors();
+  std::vector<int> order(static_cast<size_t>(count));
+  std::iota(order.begin(), order.end(), 0);
+  Eigen::VectorXd lambda = (1.0 / nu.array()).matrix() + Eigen::VectorXd::Constant(count, shift);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return lambda[a] < lambda[b]; });
+
+  evals.resize(count);
+  evecs.resize(n, count);
+  const Eigen::VectorXd inv_sqrt_mass = A.cwiseSqrt().cwiseInverse();
+  double max_residual = 0;
+  for (int k = 0; k < count; ++k) {
+    evals[k] = lambda[order[k]];
+    Eigen::VectorXd phi = inv_sqrt_mass.cwiseProduct(y.col(order[k]));
+    Eigen::Index arg;
+    phi.cwiseAbs().maxCoeff(&arg);  // first index of the largest magnitude
+    if (phi[arg] < 0) phi = -phi;
+    const Eigen::VectorXd Mphi = A.cwiseProduct(phi);
+    const double residual = (K * phi - evals[k] * Mphi).norm() / ((std::abs(evals[k]) + 1.0) * Mphi.norm());
+    max_residual = std::max(max_residual, residual);
+    evecs.col(k) = phi;
+  }
+  if (info) {
+    info->iterations = static_cast<int>(eigs.num_iterations());
+    info->operations = static_cast<int>(eigs.num_operations());
+    info->max_residual = max_residual;
+  }
+  if (!(max_residual < 1e-4))
+    throw computation_error("eigensolve", "eigenpairs inaccurate (relative residual " + std::to_string(max_residual) + ")");
+}
+
+}  // namespace gisym

@@ -1,0 +1,91 @@
+#include "gisym/negative_eigenfunctions.h"
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+
+#include "gisym/nearest_neighbors.h"
+
+namespace gisym {
+namespace {
+
+// The sum over `queries` of w_q times the squared distance from the query pattern to the nearest
+// data pattern, where both patterns take |s| on every coordinate but `keep` and the queries also
+// negate `flip` (one of `keep`).
+double flip_energy(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std::vector<int>& queries,
+                   const std::vector<int>& keep, int flip) {
+  RowMatrix data = s.cwiseAbs();
+  for (const int c : keep) data.col(c) = s.col(c);
+  RowMatrix q(static_cast<Eigen::Index>(queries.size()), s.cols());
+  for (size_t r = 0; r < queries.size(); ++r) q.row(static_cast<Eigen::Index>(r)) = data.row(queries[r]);
+  q.col(flip) *= -1.0;
+  NearestNeighbors tree(data);
+  Eigen::VectorXi index;
+  Eigen::VectorXd d2;
+  tree.nearest(q, index, d2);
+  double energy = 0;
+  for (size_t r = 0; r < queries.size(); ++r) energy += w[queries[r]] * d2[static_cast<Eigen::Index>(r)];
+  return energy;
+}
+
+// The cost of negating coordinate c at every query point: sum_q w_q 4 s_c(q)^2.
+double flip_cost(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std::vector<int>& queries, int c) {
+  double cost = 0;
+  for (const int q : queries) cost += w[q] * 4.0 * s(q, c) * s(q, c);
+  return cost;
+}
+
+}  // namespace
+
+std::vector<EigenfunctionTest> negative_eigenfunctions(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
+                                                       const std::vector<int>& queries, double threshold) {
+  std::vector<EigenfunctionTest> tests;
+  for (int i = 0; i < signature.cols(); ++i) {
+    EigenfunctionTest t;
+    t.coordinate = i;
+    t.energy = flip_energy(signature, w, queries, {i}, i);
+    t.normalized = t.energy / flip_cost(signature, w, queries, i);
+    t.negative = t.normalized <= threshold;
+    tests.push_back(t);
+  }
+  return tests;
+}
+
+std::vector<CouplingTest> couple_eigenfunctions(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
+                                                const std::vector<int>& queries, const std::vector<int>& negative,
+                                                double threshold) {
+  std::vector<CouplingTest> tests;
+  for (size_t a = 0; a < negative.size(); ++a)
+    for (size_t b = a + 1; b < negative.size(); ++b) {
+      CouplingTest t;
+      t.i = negative[a];
+      t.j = negative[b];
+      t.energy_ij = flip_energy(signature, w, queries, {t.i, t.j}, t.j) / flip_cost(signature, w, queries, t.j);
+      t.energy_ji = flip_energy(signature, w, queries, {t.i, t.j}, t.i) / flip_cost(signature, w, queries, t.i);
+      t.coupled = t.energy_ij > threshold && t.energy_ji > threshold;
+      tests.push_back(t);
+    }
+  return tests;
+}
+
+std::vector<std::vector<int>> coupling_groups(const std::vector<int>& negative,
+                                              const std::vector<CouplingTest>& couplings) {
+  std::map<int, int> parent;
+  for (const int c : negative) parent[c] = c;
+  auto root = [&](int x) {
+    while (parent[x] != x) x = parent[x];
+    return x;
+  };
+  for (const auto& t : couplings)
+    if (t.coupled) {
+      const int a = root(t.i), b = root(t.j);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  std::map<int, std::vector<int>> by_root;
+  for (const int c : negative) by_root[root(c)].push_back(c);
+  std::vector<std::vector<int>> groups;
+  for (auto& [r, members] : by_root) groups.push_back(members);
+  return groups;
+}
+
+}  // namespace gisym

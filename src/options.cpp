@@ -1,0 +1,97 @@
+#include "gisym/options.h"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace gisym {
+namespace {
+
+std::string number(double v) {
+  std::ostringstream out;
+  out.precision(10);
+  out << v;
+  return out.str();
+}
+
+double parse_double(const std::string& text, double lo, double hi) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !(v >= lo && v <= hi))
+    throw std::invalid_argument("expected a number in [" + number(lo) + ", " + number(hi) + "], got '" + text + "'");
+  return v;
+}
+
+int parse_int(const std::string& text, int lo, int hi) {
+  size_t used = 0;
+  long v = 0;
+  try {
+    v = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || v < lo || v > hi)
+    throw std::invalid_argument("expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                                "], got '" + text + "'");
+  return static_cast<int>(v);
+}
+
+// One table row per option: its name, the field it sets, the accepted range and its help.
+#define GISYM_REAL(NAME, FIELD, LO, HI, HELP)                                                    \
+  OptionSpec{NAME, "X", HELP, [](const DetectOptions& o) { return number(o.FIELD); },           \
+             [](DetectOptions& o, const std::string& v) { o.FIELD = parse_double(v, LO, HI); }}
+#define GISYM_INT(NAME, FIELD, LO, HI, HELP)                                                     \
+  OptionSpec{NAME, "N", HELP, [](const DetectOptions& o) { return std::to_string(o.FIELD); },   \
+             [](DetectOptions& o, const std::string& v) { o.FIELD = parse_int(v, LO, HI); }}
+#define GISYM_FLAG(NAME, FIELD, HELP)                                                            \
+  OptionSpec{NAME, "", HELP, [](const DetectOptions& o) { return std::string(o.FIELD ? "true" : "false"); }, \
+             [](DetectOptions& o, const std::string&) { o.FIELD = true; }}
+
+}  // namespace
+
+const std::vector<OptionSpec>& detect_option_specs() {
+  static const std::vector<OptionSpec> specs = {
+      OptionSpec{"laplacian", "belkin|cotan", "discrete Laplacian: Belkin-Sun-Wang (the paper's) or cotangent",
+                 [](const DetectOptions& o) { return std::string(o.laplacian == LaplacianKind::Belkin ? "belkin" : "cotan"); },
+                 [](DetectOptions& o, const std::string& v) {
+                   if (v == "belkin") o.laplacian = LaplacianKind::Belkin;
+                   else if (v == "cotan") o.laplacian = LaplacianKind::Cotan;
+                   else throw std::invalid_argument("expected belkin or cotan, got '" + v + "'");
+                 }},
+      GISYM_REAL("belkin-hs", belkin_hs, 0.1, 100, "Belkin-Sun-Wang kernel width h, in mean edge lengths"),
+      GISYM_REAL("belkin-rho", belkin_rho, 0.5, 20, "Belkin-Sun-Wang cut-off radius, in units of h"),
+      GISYM_INT("eigenpairs", eigenpairs, 2, 100000, "eigenpairs computed first (more while fewer than d are non-repeated)"),
+      GISYM_INT("dims", dims, 1, 200, "d: non-repeated eigenvalues in the restricted signature"),
+      GISYM_REAL("repeat-tol", repeat_tolerance, 0, 1, "relative eigenvalue gap below which eigenvalues count as repeated"),
+      GISYM_REAL("shift", shift, -1e6, -1e-12, "spectral shift of the shift-invert eigensolver (area-1 mesh)"),
+      GISYM_INT("samples", samples, 10, 100000000, "vertices (evenly strided) the detection sums run over"),
+      GISYM_FLAG("largest-component", largest_component,
+                 "process the largest connected component; other vertices map to themselves"),
+      GISYM_REAL("negative-threshold", detection.negative_threshold, 0, 10,
+                 "normalised E_i at or below which an eigenfunction is potentially negative (paper 4.1)"),
+      GISYM_REAL("coupling-threshold", detection.coupling_threshold, 0, 10,
+                 "normalised E_ij and E_ji above which two eigenfunctions are coupled (paper 4.2)"),
+      GISYM_REAL("max-score", detection.max_score, 0, 10,
+                 "largest score E(S)/E_identity(S) reported as a symmetry"),
+      OptionSpec{"rank", "score|energy", "rank candidates by normalised score or by the paper's raw E(S)",
+                 [](const DetectOptions& o) { return std::string(o.detection.rank_by_score ? "score" : "energy"); },
+                 [](DetectOptions& o, const std::string& v) {
+                   if (v == "score") o.detection.rank_by_score = true;
+                   else if (v == "energy") o.detection.rank_by_score = false;
+                   else throw std::invalid_argument("expected score or energy, got '" + v + "'");
+                 }},
+      GISYM_INT("max-symmetries", detection.max_symmetries, 1, 1000, "most symmetries reported"),
+      GISYM_INT("seed-dims", detection.seed_dims, 0, 16, "leading coordinates searched exhaustively for seeds (0: off)"),
+      GISYM_INT("seed-count", detection.seed_count, 1, 1000, "best seeds refined"),
+      GISYM_INT("refine-iterations", detection.refine_iterations, 0, 1000, "rounds of sign refinement"),
+      GISYM_FLAG("exhaustive", detection.exhaustive, "also rank all 2^d sequences on a subsample (section 4)"),
+      GISYM_INT("exhaustive-samples", detection.exhaustive_samples, 10, 1000000, "vertices in the exhaustive search's subsample"),
+  };
+  return specs;
+}
+
+}  // namespace gisym

@@ -1,0 +1,167 @@
+#include "gisym/report.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "gisym/error.h"
+#include "gisym/options.h"
+
+namespace gisym {
+namespace {
+
+// A minimal JSON writer: enough for the report, with stable formatting.
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else out += c;
+  }
+  return out + "\"";
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream out;
+  out << std::setprecision(12) << v;
+  return out.str();
+}
+
+template <typename T, typename F>
+std::string array(const T& items, F&& item) {
+  std::string out = "[";
+  bool first = true;
+  for (const auto& x : items) {
+    out += (first ? "" : ", ") + item(x);
+    first = false;
+  }
+  return out + "]";
+}
+
+std::string ints(const std::vector<int>& v) {
+  return array(v, [](int x) { return std::to_string(x); });
+}
+
+std::string boolean(bool b) { return b ? "true" : "false"; }
+
+// Writes every file under a temporary name first, then renames them all: an I/O failure leaves
+// no half-written file under a final name.
+void write_all(const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
+  std::vector<std::filesystem::path> written;
+  std::error_code ec;
+  for (const auto& [file, text] : files) {
+    const std::filesystem::path tmp = file.string() + ".tmp";
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    written.push_back(tmp);
+    if (!out) {
+      for (const auto& t : written) std::filesystem::remove(t, ec);
+      throw computation_error("write", "cannot write " + tmp.string());
+    }
+  }
+  for (const auto& [file, text] : files) {
+    std::filesystem::rename(file.string() + ".tmp", file, ec);
+    if (ec) throw computation_error("write", "cannot rename to " + file.string() + ": " + ec.message());
+  }
+}
+
+std::string symmetry_file_name(size_t k) { return "symmetry-" + std::to_string(k) + ".txt"; }
+
+}  // namespace
+
+std::string report_json(const DetectReport& r, const DetectOptions& options) {
+  std::ostringstream j;
+  j << "{\n  \"status\": \"ok\",\n";
+  j << "  \"gisym_version\": " << quote(GISYM_VERSION) << ",\n";
+  j << "  \"message\": " << quote(r.symmetries.empty() ? "no good symmetry found (every candidate's score is above max-score)"
+                                                        : std::to_string(r.symmetries.size()) + " symmetr" +
+                                                              (r.symmetries.size() == 1 ? "y" : "ies") + " found")
+    << ",\n";
+  j << "  \"mesh\": {\"path\": " << quote(r.mesh_path) << ", \"vertices\": " << r.mesh.vertices
+    << ", \"faces\": " << r.mesh.faces << ", \"area\": " << num(r.mesh.area) << ", \"components\": " << r.mesh.components
+    << ", \"polygon_faces\": " << r.read.polygon_faces << ", \"rejected_faces\": " << r.read.rejected_faces
+    << ", \"degenerate_faces\": " << r.mesh.degenerate_faces << ", \"unreferenced_vertices\": " << r.mesh.unreferenced_vertices
+    << ", \"used_vertices\": " << r.used_vertices << ", \"used_largest_component\": " << boolean(r.used_largest_component)
+    << "},\n";
+  j << "  \"options\": {";
+  bool first = true;
+  for (const auto& spec : detect_option_specs()) {
+    const std::string v = spec.get(options);
+    const bool is_text = spec.value_name.find('|') != std::string::npos;
+    j << (first ? "" : ", ") << quote(spec.name) << ": " << (is_text ? quote(v) : v);
+    first = false;
+  }
+  j << "},\n";
+  j << "  \"eigenvalues\": " << array(std::vector<double>(r.eigenvalues.data(), r.eigenvalues.data() + r.eigenvalues.size()), num) << ",\n";
+  j << "  \"eigensolver\": {\"iterations\": " << r.spectrum.iterations << ", \"operations\": " << r.spectrum.operations
+    << ", \"max_residual\": " << num(r.spectrum.max_residual) << "},\n";
+  j << "  \"repeated\": " << ints(r.repeated) << ",\n";
+  j << "  \"signature\": " << ints(r.signature) << ",\n";
+  j << "  \"eigenfunctions\": " << array(r.detection.eigenfunctions, [&](const EigenfunctionTest& t) {
+    const int index = r.signature[static_cast<size_t>(t.coordinate)];
+    return "{\"coordinate\": " + std::to_string(t.coordinate) + ", \"index\": " + std::to_string(index) +
+           ", \"eigenvalue\": " + num(r.eigenvalues[index]) + ", \"E\": " + num(t.energy) +
+           ", \"E_normalized\": " + num(t.normalized) + ", \"negative\": " + boolean(t.negative) + "}";
+  }) << ",\n";
+  j << "  \"couplings\": " << array(r.detection.couplings, [](const CouplingTest& t) {
+    return "{\"i\": " + std::to_string(t.i) + ", \"j\": " + std::to_string(t.j) + ", \"E_ij\": " + num(t.energy_ij) +
+           ", \"E_ji\": " + num(t.energy_ji) + ", \"coupled\": " + boolean(t.coupled) + "}";
+  }) << ",\n";
+  j << "  \"groups\": " << array(r.detection.groups, ints) << ",\n";
+  j << "  \"candidates\": " << array(r.detection.candidates, [](const Candidate& c) {
+    return "{\"sign_sequence\": " + quote(to_string(c.signs)) + ", \"source\": " + quote(c.source) +
+           ", \"energy\": " + num(c.energy) + ", \"identity_energy\": " + num(c.identity) + ", \"score\": " + num(c.score) +
+           ", \"consistency\": " + num(c.consistency) + ", \"kept\": " + boolean(c.kept) + "}";
+  }) << ",\n";
+  size_t k = 0;
+  j << "  \"symmetries\": " << array(r.symmetries, [&](const Symmetry& s) {
+    const size_t id = k++;
+    return "{\"id\": " + std::to_string(id) + ", \"file\": " + quote(symmetry_file_name(id)) +
+           ", \"candidate\": " + std::to_string(s.candidate) + ", \"sign_sequence\": " + quote(to_string(s.signs)) +
+           ", \"energy\": " + num(s.energy) + ", \"score\": " + num(s.score) + ", \"consistency\": " + num(s.consistency) +
+           ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) + "}";
+  }) << ",\n";
+  j << "  \"timings\": {";
+  first = true;
+  for (const auto& [stage, seconds] : r.timings) {
+    j << (first ? "" : ", ") << quote(stage) << ": " << num(seconds);
+    first = false;
+  }
+  j << "}\n}\n";
+  return j.str();
+}
+
+void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw computation_error("write", "cannot create output directory " + dir);
+  std::vector<std::pair<fs::path, std::string>> files;
+  for (size_t k = 0; k < report.symmetries.size(); ++k) {
+    const Symmetry& s = report.symmetries[k];
+    std::ostringstream text;
+    text << "# gisym symmetry map\n# mesh: " << report.mesh_path << "\n# symmetry: " << k
+         << "\n# sign_sequence: " << to_string(s.signs) << "\n# score: " << num(s.score)
+         << "\n# energy: " << num(s.energy) << "\n# vertices: " << s.map.size()
+         << "\n# line i (after this header) holds the 0-based index of the image of vertex i\n";
+    for (Eigen::Index i = 0; i < s.map.size(); ++i) text << s.map[i] << '\n';
+    files.emplace_back(fs::path(dir) / symmetry_file_name(k), text.str());
+  }
+  files.emplace_back(fs::path(dir) / "report.json", report_json(report, options));
+  write_all(files);
+  // Maps left by an earlier run that found more symmetries would now mislead.
+  for (size_t k = report.symmetries.size();; ++k) {
+    const fs::path stale = fs::path(dir) / symmetry_file_name(k);
+    if (!fs::exists(stale)) break;
+    fs::remove(stale, ec);
+  }
+}
+
+}  // namespace gisym

@@ -1,0 +1,248 @@
+#include "gisym/symmetry_detection.h"
+
+#include <algorithm>
+#include <map>
+
+namespace gisym {
+namespace {
+
+bool is_identity(const SignSequence& s) {
+  return std::all_of(s.begin(), s.end(), [](int v) { return v > 0; });
+}
+
+SignSequence compose(const SignSequence& a, const SignSequence& b) {
+  SignSequence c(a.size());
+  for (size_t i = 0; i < a.size(); ++i) c[i] = a[i] * b[i];
+  return c;
+}
+
+SignSequence from_mask(unsigned long mask, int d) {
+  SignSequence s(static_cast<size_t>(d), 1);
+  for (int i = 0; i < d; ++i)
+    if (mask & (1ul << i)) s[static_cast<size_t>(i)] = -1;
+  return s;
+}
+
+// The scoring context: the signature, its kd-tree over every vertex, and two query sets: all
+// the queries (for scores) and a subsample of them (for the many maps sign refinement needs).
+struct Scorer {
+  const Eigen::MatrixXd& s;
+  const Eigen::VectorXd& w;
+  const std::vector<int>& queries;
+  std::vector<int> coarse;
+  NearestNeighbors tree;
+  mutable std::map<SignSequence, std::pair<Eigen::VectorXi, Eigen::VectorXd>> cache;  // over `queries`
+
+  Scorer(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count)
+      : s(s_), w(w_), queries(q_), tree(RowMatrix(s_)) {
+    for (const int k : sample_vertices(static_cast<int>(q_.size()), coarse_count)) coarse.push_back(q_[static_cast<size_t>(k)]);
+  }
+
+  // The map the signs induce on `on` (its nearest neighbours) and the squared distances.
+  void induced_map(const SignSequence& signs, const std::vector<int>& on, Eigen::VectorXi& map,
+                   Eigen::VectorXd& d2) const {
+    RowMatrix q(static_cast<Eigen::Index>(on.size()), s.cols());
+    for (size_t r = 0; r < on.size(); ++r) q.row(static_cast<Eigen::Index>(r)) = s.row(on[r]);
+    for (size_t c = 0; c < signs.size(); ++c)
+      if (signs[c] < 0) q.col(static_cast<Eigen::Index>(c)) *= -1.0;
+    tree.nearest(q, map, d2);
+  }
+  const std::pair<Eigen::VectorXi, Eigen::VectorXd>& full_map(const SignSequence& signs) const {
+    auto it = cache.find(signs);
+    if (it == cache.end()) {
+      it = cache.emplace(signs, std::pair<Eigen::VectorXi, Eigen::VectorXd>()).first;
+      induced_map(signs, queries, it->second.first, it->second.second);
+    }
+    return it->second;
+  }
+
+  // Per coordinate c, <s_c, s_c o T> / <s_c, s_c> over `on`: +1 if T keeps eigenfunction c,
+  // -1 if it negates it, near 0 if it does neither.
+  Eigen::VectorXd correlations(const Eigen::VectorXi& map, const std::vector<int>& on) const {
+    Eigen::VectorXd num = Eigen::VectorXd::Zero(s.cols()), den = Eigen::VectorXd::Zero(s.cols());
+    for (size_t r = 0; r < on.size(); ++r) {
+      const int q = on[r], t = map[static_cast<Eigen::Index>(r)];
+      num += w[q] * s.row(q).transpose().cwiseProduct(s.row(t).transpose());
+      den += w[q] * s.row(q).transpose().cwiseAbs2();
+    }
+    return num.cwiseQuotient(den);
+  }
+
+  Candidate evaluate(const SignSequence& signs, const std::string& source) const {
+    Candidate c;
+    c.signs = signs;
+    c.source = source;
+    const auto& [map, d2] = full_map(signs);
+    c.energy = 0;
+    for (size_t r = 0; r < queries.size(); ++r) c.energy += w[queries[r]] * d2[static_cast<Eigen::Index>(r)];
+    c.identity = identity_energy(s, w, queries, signs);
+    c.score = c.identity > 0 ? c.energy / c.identity : 1.0;
+    const Eigen::VectorXd corr = correlations(map, queries);
+    double agree = 0;
+    for (size_t i = 0; i < signs.size(); ++i) agree += signs[i] * corr[static_cast<Eigen::Index>(i)];
+    c.consistency = agree / static_cast<double>(signs.size());
+    return c;
+  }
+
+  // Whether two sequences induce nearly the same map: their images differ, in signature space,
+  // by less than a fifth of how far either map moves the points (sequences that differ only in
+  // unreliable, small coordinates give the same symmetry twice).
+  bool same_map(const SignSequence& a, const SignSequence& b) const {
+    const Eigen::VectorXi& ta = full_map(a).first;
+    const Eigen::VectorXi& tb = full_map(b).first;
+    double between = 0, moved_a = 0, moved_b = 0;
+    for (size_t r = 0; r < queries.size(); ++r) {
+      const int q = queries[r];
+      const Eigen::Index k = static_cast<Eigen::Index>(r);
+      between += w[q] * (s.row(ta[k]) - s.row(tb[k])).squaredNorm();
+      moved_a += w[q] * (s.row(ta[k]) - s.row(q)).squaredNorm();
+      moved_b += w[q] * (s.row(tb[k]) - s.row(q)).squaredNorm();
+    }
+    return between < 0.2 * std::min(moved_a, moved_b);
+  }
+
+  // Alternates "map from the signs" and "signs from the map" (on the coarse queries) until the
+  // signs are a fixed point: an exact symmetry's sequence is one, and a sequence that is right on
+  // the robust low coordinates pulls the others into place.
+  SignSequence refine(SignSequence signs, int iterations) const {
+    Eigen::VectorXi map;
+    Eigen::VectorXd d2;
+    for (int it = 0; it < iterations; ++it) {
+      induced_map(signs, coarse, map, d2);
+      const Eigen::VectorXd corr = correlations(map, coarse);
+      SignSequence next(signs.size());
+      for (size_t i = 0; i < signs.size(); ++i) next[i] = corr[static_cast<Eigen::Index>(i)] < 0 ? -1 : 1;
+      if (next == signs || is_identity(next)) break;
+      signs = next;
+    }
+    return signs;
+  }
+};
+
+// Ranks every non-identity sign sequence over the first `dims` coordinates by score on the
+// `queries`, returning the best `count` (all 2^dims - 1 are scored).
+std::vector<SignSequence> best_sequences(const Eigen::MatrixXd& s, const Eigen::VectorXd& w,
+                                         const std::vector<int>& queries, int dims, int count, bool by_score) {
+  const Eigen::MatrixXd head = s.leftCols(dims);
+  const NearestNeighbors tree{RowMatrix(head)};
+  std::vector<std::pair<double, unsigned long>> ranked;
+  for (unsigned long mask = 1; mask < (1ul << dims); ++mask) {
+    const SignSequence signs = from_mask(mask, dims);
+    const double e = sign_sequence_energy(tree, head, w, queries, signs);
+    const double id = identity_energy(head, w, queries, signs);
+    ranked.emplace_back(by_score ? e / id : e, mask);
+  }
+  std::stable_sort(ranked.begin(), ranked.end());
+  std::vector<SignSequence> best;
+  for (size_t k = 0; k < ranked.size() && static_cast<int>(k) < count; ++k) {
+    SignSequence full(static_cast<size_t>(s.cols()), 1);
+    const SignSequence part = from_mask(ranked[k].second, dims);
+    std::copy(part.begin(), part.end(), full.begin());
+    best.push_back(full);
+  }
+  return best;
+}
+
+std::vector<int> subsample(const std::vector<int>& items, int count) {
+  std::vector<int> out;
+  for (const int k : sample_vertices(static_cast<int>(items.size()), count)) out.push_back(items[static_cast<size_t>(k)]);
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> sample_vertices(int n, int count) {
+  std::vector<int> out;
+  if (count >= n) {
+    for (int i = 0; i < n; ++i) out.push_back(i);
+    return out;
+  }
+  for (int k = 0; k < count; ++k) out.push_back(static_cast<int>((static_cast<long long>(k) * n) / count));
+  return out;
+}
+
+DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
+                                  const std::vector<int>& queries, const DetectionOptions& options) {
+  DetectionResult result;
+  const int d = static_cast<int>(signature.cols());
+
+  // Sections 4.1 and 4.2: potentially negative eigenfunctions, coupling, groups.
+  result.eigenfunctions = negative_eigenfunctions(signature, weights, queries, options.negative_threshold);
+  std::vector<int> negative;
+  for (const auto& t : result.eigenfunctions)
+    if (t.negative) negative.push_back(t.coordinate);
+  result.couplings = couple_eigenfunctions(signature, weights, queries, negative, options.coupling_threshold);
+  result.groups = coupling_groups(negative, result.couplings);
+
+  const Scorer scorer(signature, weights, queries, 1000);
+  std::map<SignSequence, Candidate> pool;
+  auto add = [&](const SignSequence& signs, const std::string& source) {
+    if (is_identity(signs) || pool.count(signs)) return;
+    pool.emplace(signs, scorer.evaluate(signs, source));
+  };
+  auto add_refined = [&](const SignSequence& signs, const std::string& source) {
+    add(signs, source);
+    add(scorer.refine(signs, options.refine_iterations), source + "+refined");
+  };
+
+  // The paper's candidates: one sequence per group, and the compositions of two groups.
+  std::vector<SignSequence> group_sequences;
+  for (const auto& g : result.groups) {
+    SignSequence signs(static_cast<size_t>(d), 1);
+    for (const int c : g) signs[static_cast<size_t>(c)] = -1;
+    group_sequences.push_back(signs);
+    add_refined(signs, "paper-group");
+  }
+  for (size_t a = 0; a < group_sequences.size(); ++a)
+    for (size_t b = a + 1; b < group_sequences.size(); ++b)
+      add_refined(compose(group_sequences[a], group_sequences[b]), "paper-composition");
+
+  // Seeds: the exhaustive search over the first few, most stable coordinates, then refinement.
+  const int seed_dims = std::min(options.seed_dims, d);
+  if (seed_dims > 0)
+    for (const auto& signs : best_sequences(signature, weights, subsample(queries, 250), seed_dims, options.seed_count,
+                                            options.rank_by_score))
+      add_refined(signs, "seed");
+
+  // Section 4's exhaustive search over all 2^d sequences, on a subsample.
+  if (options.exhaustive)
+    for (const auto& signs : best_sequences(signature, weights, subsample(queries, options.exhaustive_samples), d,
+                                            options.seed_count, options.rank_by_score))
+      add_refined(signs, "exhaustive");
+
+  auto better = [&](const Candidate& a, const Candidate& b) {
+    return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
+  };
+  auto select = [&]() {
+    std::vector<Candidate> ranked;
+    for (auto& [signs, c] : pool) ranked.push_back(c);
+    std::stable_sort(ranked.begin(), ranked.end(), better);
+    return ranked;
+  };
+
+  // Compositions of good symmetries are symmetries too (the paper's Female: left-right,
+  // front-back and their composition).
+  std::vector<Candidate> ranked = select();
+  auto distinct_good = [&](const std::vector<Candidate>& list, std::vector<int>& picked) {
+    picked.clear();
+    for (size_t k = 0; k < list.size() && static_cast<int>(picked.size()) < options.max_symmetries; ++k) {
+      if (list[k].score > options.max_score) continue;
+      bool repeat = false;
+      for (const int p : picked) repeat = repeat || scorer.same_map(list[static_cast<size_t>(p)].signs, list[k].signs);
+      if (!repeat) picked.push_back(static_cast<int>(k));
+    }
+  };
+  std::vector<int> picked;
+  distinct_good(ranked, picked);
+  std::vector<SignSequence> good;
+  for (const int p : picked) good.push_back(ranked[static_cast<size_t>(p)].signs);
+  for (size_t a = 0; a < good.size(); ++a)
+    for (size_t b = a + 1; b < good.size(); ++b) add_refined(compose(good[a], good[b]), "composition");
+
+  result.candidates = select();
+  distinct_good(result.candidates, result.symmetries);
+  for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
+  return result;
+}
+
+}  // namespace gisym

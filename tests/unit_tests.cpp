@@ -1,0 +1,159 @@
+// C++ unit tests of gisym's stages, run by ctest (scripts/test). No framework: each check prints
+// its name and the numbers it compared, and any failure makes the program exit non-zero.
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gisym/correspondence.h"
+#include "gisym/laplace_spectrum.h"
+#include "gisym/laplacian.h"
+#include "gisym/negative_eigenfunctions.h"
+#include "gisym/restricted_signature.h"
+#include "gisym/sign_sequence.h"
+#include "gisym/validate_mesh.h"
+
+namespace {
+
+int failures = 0, checks = 0;
+
+void check(bool ok, const std::string& what) {
+  ++checks;
+  if (!ok) ++failures;
+  std::printf("%s %s\n", ok ? "ok  " : "FAIL", what.c_str());
+}
+
+// An icosphere of radius 1: the icosahedron, subdivided `levels` times, projected to the sphere.
+void icosphere(int levels, Eigen::MatrixXd& V, Eigen::MatrixXi& F) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  std::vector<Eigen::Vector3d> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3i> T = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                                    {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  for (auto& p : P) p.normalize();
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      P.push_back((P[a] + P[b]).normalized());
+      return mid[key] = static_cast<int>(P.size()) - 1;
+    };
+    std::vector<Eigen::Vector3i> next;
+    for (const auto& f : T) {
+      const int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
+      next.push_back({f[0], ab, ca});
+      next.push_back({f[1], bc, ab});
+      next.push_back({f[2], ca, bc});
+      next.push_back({ab, bc, ca});
+    }
+    T = next;
+  }
+  V.resize(static_cast<Eigen::Index>(P.size()), 3);
+  for (size_t i = 0; i < P.size(); ++i) V.row(static_cast<Eigen::Index>(i)) = P[i].transpose();
+  F.resize(static_cast<Eigen::Index>(T.size()), 3);
+  for (size_t i = 0; i < T.size(); ++i) F.row(static_cast<Eigen::Index>(i)) = T[i].transpose();
+}
+
+// The unit sphere's Laplace-Beltrami eigenvalues are l(l+1) with multiplicity 2l+1.
+void test_sphere_spectrum(const std::string& name,
+                          const std::function<void(const Eigen::MatrixXd&, const Eigen::MatrixXi&,
+                                                   Eigen::SparseMatrix<double>&, Eigen::VectorXd&)>& laplacian,
+                          double tolerance) {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  icosphere(4, V, F);  // 2562 vertices
+  Eigen::SparseMatrix<double> K;
+  Eigen::VectorXd A;
+  laplacian(V, F, K, A);
+  Eigen::VectorXd evals;
+  Eigen::MatrixXd evecs;
+  gisym::SpectrumInfo info;
+  gisym::laplace_spectrum(K, A, 16, -1e-2, evals, evecs, &info);
+  double worst = std::abs(evals[0]);
+  int k = 1;
+  for (int l = 1; l <= 3; ++l)
+    for (int m = 0; m < 2 * l + 1; ++m, ++k) worst = std::max(worst, std::abs(evals[k] - l * (l + 1)) / (l * (l + 1)));
+  check(worst < tolerance, name + ": sphere eigenvalues 0, 2 (x3), 6 (x5), 12 (x7) within " +
+                               std::to_string(tolerance) + " (worst relative error " + std::to_string(worst) + ")");
+  check(info.max_residual < 1e-6, name + ": residual " + std::to_string(info.max_residual) + " < 1e-6");
+  const Eigen::MatrixXd gram = evecs.transpose() * A.asDiagonal() * evecs;
+  const double off = (gram - Eigen::MatrixXd::Identity(16, 16)).cwiseAbs().maxCoeff();
+  check(off < 1e-8, name + ": eigenvectors are A-orthonormal (max deviation " + std::to_string(off) + ")");
+  std::vector<int> dropped;
+  const std::vector<int> kept = gisym::non_repeated_eigenvalues(evals, 0.05, 15, &dropped);
+  check(kept.empty() && dropped.size() == 14,
+        name + ": every sphere eigenvalue is repeated (" + std::to_string(dropped.size()) + " dropped, " +
+            std::to_string(kept.size()) + " kept)");
+}
+
+void test_non_repeated() {
+  Eigen::VectorXd evals(8);
+  evals << 0, 1.0, 2.0, 2.01, 3.0, 4.0, 4.05, 5.0;
+  std::vector<int> dropped;
+  const std::vector<int> kept = gisym::non_repeated_eigenvalues(evals, 0.02, 10, &dropped);
+  check(kept == std::vector<int>({1, 4}) && dropped == std::vector<int>({2, 3, 5, 6}),
+        "non_repeated_eigenvalues keeps 1 and 4, drops the close pairs (2, 3) and (5, 6), never uses the last");
+}
+
+void test_signature() {
+  Eigen::VectorXd evals(3);
+  evals << 0, 4, 9;
+  Eigen::MatrixXd evecs(2, 3);
+  evecs << 1, 2, 3, 1, -2, 6;
+  const Eigen::MatrixXd s = gisym::restricted_signature(evals, evecs, {1, 2});
+  check(std::abs(s(0, 0) - 1) < 1e-15 && std::abs(s(1, 0) + 1) < 1e-15 && std::abs(s(0, 1) - 1) < 1e-15 &&
+            std::abs(s(1, 1) - 2) < 1e-15,
+        "restricted_signature divides phi_k by sqrt(lambda_k)");
+}
+
+// A hand-made embedding: points (x, y) on a grid symmetric under x -> -x, with a third coordinate
+// that is even in x. Coordinate 0 (x) is negative for the mirror, 1 and 2 are not.
+void test_negative_eigenfunctions() {
+  std::vector<Eigen::RowVector3d> rows;
+  for (int i = -5; i <= 5; ++i)
+    for (int j = 0; j < 7; ++j) {
+      const double x = i * 0.3, y = 0.2 + j * 0.25 + 0.01 * i * i;
+      rows.push_back({x, y, 0.5 * x * x + 0.3 * y * y * y});
+    }
+  Eigen::MatrixXd s(static_cast<Eigen::Index>(rows.size()), 3);
+  for (size_t k = 0; k < rows.size(); ++k) s.row(static_cast<Eigen::Index>(k)) = rows[k];
+  const Eigen::VectorXd w = Eigen::VectorXd::Constant(s.rows(), 1.0 / static_cast<double>(s.rows()));
+  std::vector<int> all;
+  for (int k = 0; k < s.rows(); ++k) all.push_back(k);
+  const auto tests = gisym::negative_eigenfunctions(s, w, all, 0.1);
+  check(tests[0].negative && tests[0].normalized < 1e-12,
+        "E_0 of the mirror coordinate is 0 (" + std::to_string(tests[0].normalized) + ")");
+  check(!tests[1].negative && !tests[2].negative,
+        "E_1, E_2 of the even coordinates are large (" + std::to_string(tests[1].normalized) + ", " +
+            std::to_string(tests[2].normalized) + ")");
+  const gisym::SignSequence mirror = {-1, 1, 1};
+  const gisym::NearestNeighbors tree{gisym::RowMatrix(s)};
+  const double e = gisym::sign_sequence_energy(tree, s, w, all, mirror);
+  check(e < 1e-20, "E(S) of the mirror's sign sequence is 0 (" + std::to_string(e) + ")");
+  const Eigen::VectorXi map = gisym::symmetry_correspondence(s, mirror);
+  bool exact = true;
+  for (int k = 0; k < s.rows(); ++k) exact = exact && std::abs(s(map[k], 0) + s(k, 0)) < 1e-12 && map[map[k]] == k;
+  check(exact && gisym::involution_share(map) == 1.0, "the mirror's correspondence is the exact reflection");
+}
+
+}  // namespace
+
+int main() {
+  test_non_repeated();
+  test_signature();
+  test_negative_eigenfunctions();
+  test_sphere_spectrum("cotan", gisym::cotan_laplacian, 0.02);
+  test_sphere_spectrum(
+      "belkin",
+      [](const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A) {
+        gisym::belkin_laplacian(V, F, 2.0, 3.0, K, A);
+      },
+      0.05);
+  std::printf("%d passed, %d failed\n", checks - failures, failures);
+  return failures == 0 ? 0 : 1;
+}
