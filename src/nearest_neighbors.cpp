@@ -20,24 +20,21 @@ NearestNeighbors::NearestNeighbors(const RowMatrix& points) : impl_(std::make_un
 NearestNeighbors::~NearestNeighbors() = default;
 
 void NearestNeighbors::nearest(const RowMatrix& queries, Eigen::VectorXi& index,
-                               Eigen::VectorXd& squared_distance) const {
+                               Eigen::VectorXd& squared_distance, double epsilon) const {
   const size_t m = static_cast<size_t>(queries.rows());
   index.resize(queries.rows());
   squared_distance.resize(queries.rows());
   if (m == 0) return;
-  // Two neighbours, so that an exact tie resolves to the lower index whatever the tree's order.
-  const size_t k = std::min<size_t>(2, static_cast<size_t>(impl_->points.rows()));
+  const size_t k = 1;
   std::vector<size_t> idx(m * k);
   std::vector<double> dist(m * k);
   flann::Matrix<double> q(const_cast<double*>(queries.data()), m, static_cast<size_t>(queries.cols()));
   flann::Matrix<size_t> idx_m(idx.data(), m, k);
   flann::Matrix<double> dist_m(dist.data(), m, k);
-  flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, 0.0f, true);
+  flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, static_cast<float>(epsilon), true);
   impl_->index.knnSearch(q, idx_m, dist_m, k, params);
   for (size_t r = 0; r < m; ++r) {
-    size_t best = idx[r * k];
-    if (k == 2 && dist[r * k + 1] == dist[r * k] && idx[r * k + 1] < best) best = idx[r * k + 1];
-    index[static_cast<Eigen::Index>(r)] = static_cast<int>(best);
+    index[static_cast<Eigen::Index>(r)] = static_cast<int>(idx[r * k]);
     squared_distance[static_cast<Eigen::Index>(r)] = dist[r * k];
   }
 }

@@ -13,7 +13,7 @@ namespace {
 // data pattern, where both patterns take |s| on every coordinate but `keep` and the queries also
 // negate `flip` (one of `keep`).
 double flip_energy(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std::vector<int>& queries,
-                   const std::vector<int>& keep, int flip) {
+                   const std::vector<int>& keep, int flip, double epsilon) {
   RowMatrix data = s.cwiseAbs();
   for (const int c : keep) data.col(c) = s.col(c);
   RowMatrix q(static_cast<Eigen::Index>(queries.size()), s.cols());
@@ -22,7 +22,7 @@ double flip_energy(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std
   NearestNeighbors tree(data);
   Eigen::VectorXi index;
   Eigen::VectorXd d2;
-  tree.nearest(q, index, d2);
+  tree.nearest(q, index, d2, epsilon);
   double energy = 0;
   for (size_t r = 0; r < queries.size(); ++r) energy += w[queries[r]] * d2[static_cast<Eigen::Index>(r)];
   return energy;
@@ -38,12 +38,13 @@ double flip_cost(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std::
 }  // namespace
 
 std::vector<EigenfunctionTest> negative_eigenfunctions(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
-                                                       const std::vector<int>& queries, double threshold) {
+                                                       const std::vector<int>& queries, double threshold,
+                                                       double epsilon) {
   std::vector<EigenfunctionTest> tests;
   for (int i = 0; i < signature.cols(); ++i) {
     EigenfunctionTest t;
     t.coordinate = i;
-    t.energy = flip_energy(signature, w, queries, {i}, i);
+    t.energy = flip_energy(signature, w, queries, {i}, i, epsilon);
     t.normalized = t.energy / flip_cost(signature, w, queries, i);
     t.negative = t.normalized <= threshold;
     tests.push_back(t);
@@ -53,15 +54,15 @@ std::vector<EigenfunctionTest> negative_eigenfunctions(const Eigen::MatrixXd& si
 
 std::vector<CouplingTest> couple_eigenfunctions(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
                                                 const std::vector<int>& queries, const std::vector<int>& negative,
-                                                double threshold) {
+                                                double threshold, double epsilon) {
   std::vector<CouplingTest> tests;
   for (size_t a = 0; a < negative.size(); ++a)
     for (size_t b = a + 1; b < negative.size(); ++b) {
       CouplingTest t;
       t.i = negative[a];
       t.j = negative[b];
-      t.energy_ij = flip_energy(signature, w, queries, {t.i, t.j}, t.j) / flip_cost(signature, w, queries, t.j);
-      t.energy_ji = flip_energy(signature, w, queries, {t.i, t.j}, t.i) / flip_cost(signature, w, queries, t.i);
+      t.energy_ij = flip_energy(signature, w, queries, {t.i, t.j}, t.j, epsilon) / flip_cost(signature, w, queries, t.j);
+      t.energy_ji = flip_energy(signature, w, queries, {t.i, t.j}, t.i, epsilon) / flip_cost(signature, w, queries, t.i);
       t.coupled = t.energy_ij > threshold && t.energy_ji > threshold;
       tests.push_back(t);
     }

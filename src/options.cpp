@@ -77,6 +77,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  "normalised E_ij and E_ji above which two eigenfunctions are coupled (paper 4.2)"),
       GISYM_REAL("max-score", detection.max_score, 0, 10,
                  "largest score E(S)/E_identity(S) reported as a symmetry"),
+      GISYM_REAL("max-fixed-share", detection.max_fixed_share, 0, 1,
+                 "largest share of vertices a symmetry may fix (more: a partial symmetry)"),
       OptionSpec{"rank", "score|energy", "rank candidates by normalised score or by the paper's raw E(S)",
                  [](const DetectOptions& o) { return std::string(o.detection.rank_by_score ? "score" : "energy"); },
                  [](DetectOptions& o, const std::string& v) {
@@ -87,6 +89,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_INT("max-symmetries", detection.max_symmetries, 1, 1000, "most symmetries reported"),
       GISYM_INT("seed-dims", detection.seed_dims, 0, 16, "leading coordinates searched exhaustively for seeds (0: off)"),
       GISYM_INT("seed-count", detection.seed_count, 1, 1000, "best seeds refined"),
+      GISYM_REAL("screening-epsilon", detection.screening_epsilon, 0, 10,
+                 "approximate nearest neighbours (up to 1+X too far) in the screening sums; 0: exact"),
       GISYM_INT("refine-iterations", detection.refine_iterations, 0, 1000, "rounds of sign refinement"),
       GISYM_FLAG("exhaustive", detection.exhaustive, "also rank all 2^d sequences on a subsample (section 4)"),
       GISYM_INT("exhaustive-samples", detection.exhaustive_samples, 10, 1000000, "vertices in the exhaustive search's subsample"),

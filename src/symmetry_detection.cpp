@@ -40,12 +40,12 @@ struct Scorer {
 
   // The map the signs induce on `on` (its nearest neighbours) and the squared distances.
   void induced_map(const SignSequence& signs, const std::vector<int>& on, Eigen::VectorXi& map,
-                   Eigen::VectorXd& d2) const {
+                   Eigen::VectorXd& d2, double epsilon = 0) const {
     RowMatrix q(static_cast<Eigen::Index>(on.size()), s.cols());
     for (size_t r = 0; r < on.size(); ++r) q.row(static_cast<Eigen::Index>(r)) = s.row(on[r]);
     for (size_t c = 0; c < signs.size(); ++c)
       if (signs[c] < 0) q.col(static_cast<Eigen::Index>(c)) *= -1.0;
-    tree.nearest(q, map, d2);
+    tree.nearest(q, map, d2, epsilon);
   }
   const std::pair<Eigen::VectorXi, Eigen::VectorXd>& full_map(const SignSequence& signs) const {
     auto it = cache.find(signs);
@@ -81,6 +81,12 @@ struct Scorer {
     double agree = 0;
     for (size_t i = 0; i < signs.size(); ++i) agree += signs[i] * corr[static_cast<Eigen::Index>(i)];
     c.consistency = agree / static_cast<double>(signs.size());
+    double fixed = 0, total = 0;
+    for (size_t r = 0; r < queries.size(); ++r) {
+      total += w[queries[r]];
+      if (map[static_cast<Eigen::Index>(r)] == queries[r]) fixed += w[queries[r]];
+    }
+    c.fixed = fixed / total;
     return c;
   }
 
@@ -104,11 +110,11 @@ struct Scorer {
   // Alternates "map from the signs" and "signs from the map" (on the coarse queries) until the
   // signs are a fixed point: an exact symmetry's sequence is one, and a sequence that is right on
   // the robust low coordinates pulls the others into place.
-  SignSequence refine(SignSequence signs, int iterations) const {
+  SignSequence refine(SignSequence signs, int iterations, double epsilon) const {
     Eigen::VectorXi map;
     Eigen::VectorXd d2;
     for (int it = 0; it < iterations; ++it) {
-      induced_map(signs, coarse, map, d2);
+      induced_map(signs, coarse, map, d2, epsilon);
       const Eigen::VectorXd corr = correlations(map, coarse);
       SignSequence next(signs.size());
       for (size_t i = 0; i < signs.size(); ++i) next[i] = corr[static_cast<Eigen::Index>(i)] < 0 ? -1 : 1;
@@ -119,16 +125,20 @@ struct Scorer {
   }
 };
 
-// Ranks every non-identity sign sequence over the first `dims` coordinates by score on the
-// `queries`, returning the best `count` (all 2^dims - 1 are scored).
+// Ranks every non-identity sign sequence over the first `dims` coordinates by score, the sums
+// over `queries` and the neighbours among `points` (subsamples: this is a coarse screening),
+// returning the best `count` extended with + to every coordinate.
 std::vector<SignSequence> best_sequences(const Eigen::MatrixXd& s, const Eigen::VectorXd& w,
-                                         const std::vector<int>& queries, int dims, int count, bool by_score) {
+                                         const std::vector<int>& queries, const std::vector<int>& points, int dims,
+                                         int count, bool by_score, double epsilon) {
+  RowMatrix data(static_cast<Eigen::Index>(points.size()), dims);
+  for (size_t r = 0; r < points.size(); ++r) data.row(static_cast<Eigen::Index>(r)) = s.row(points[r]).head(dims);
+  const NearestNeighbors tree(data);
   const Eigen::MatrixXd head = s.leftCols(dims);
-  const NearestNeighbors tree{RowMatrix(head)};
   std::vector<std::pair<double, unsigned long>> ranked;
   for (unsigned long mask = 1; mask < (1ul << dims); ++mask) {
     const SignSequence signs = from_mask(mask, dims);
-    const double e = sign_sequence_energy(tree, head, w, queries, signs);
+    const double e = sign_sequence_energy(tree, head, w, queries, signs, epsilon);
     const double id = identity_energy(head, w, queries, signs);
     ranked.emplace_back(by_score ? e / id : e, mask);
   }
@@ -166,15 +176,18 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   DetectionResult result;
   const int d = static_cast<int>(signature.cols());
 
-  // Sections 4.1 and 4.2: potentially negative eigenfunctions, coupling, groups.
-  result.eigenfunctions = negative_eigenfunctions(signature, weights, queries, options.negative_threshold);
+  const Scorer scorer(signature, weights, queries, 1000);
+  const double eps = options.screening_epsilon;
+
+  // Sections 4.1 and 4.2 (on the coarse queries): potentially negative eigenfunctions, coupling, groups.
+  result.eigenfunctions = negative_eigenfunctions(signature, weights, scorer.coarse, options.negative_threshold, eps);
   std::vector<int> negative;
   for (const auto& t : result.eigenfunctions)
     if (t.negative) negative.push_back(t.coordinate);
-  result.couplings = couple_eigenfunctions(signature, weights, queries, negative, options.coupling_threshold);
+  result.couplings =
+      couple_eigenfunctions(signature, weights, scorer.coarse, negative, options.coupling_threshold, eps);
   result.groups = coupling_groups(negative, result.couplings);
 
-  const Scorer scorer(signature, weights, queries, 1000);
   std::map<SignSequence, Candidate> pool;
   auto add = [&](const SignSequence& signs, const std::string& source) {
     if (is_identity(signs) || pool.count(signs)) return;
@@ -182,7 +195,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   };
   auto add_refined = [&](const SignSequence& signs, const std::string& source) {
     add(signs, source);
-    add(scorer.refine(signs, options.refine_iterations), source + "+refined");
+    add(scorer.refine(signs, options.refine_iterations, eps), source + "+refined");
   };
 
   // The paper's candidates: one sequence per group, and the compositions of two groups.
@@ -200,14 +213,15 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   // Seeds: the exhaustive search over the first few, most stable coordinates, then refinement.
   const int seed_dims = std::min(options.seed_dims, d);
   if (seed_dims > 0)
-    for (const auto& signs : best_sequences(signature, weights, subsample(queries, 250), seed_dims, options.seed_count,
-                                            options.rank_by_score))
+    for (const auto& signs : best_sequences(signature, weights, subsample(queries, 250), sample_vertices(static_cast<int>(signature.rows()), 2000), seed_dims, options.seed_count,
+                                            options.rank_by_score, eps))
       add_refined(signs, "seed");
 
   // Section 4's exhaustive search over all 2^d sequences, on a subsample.
   if (options.exhaustive)
-    for (const auto& signs : best_sequences(signature, weights, subsample(queries, options.exhaustive_samples), d,
-                                            options.seed_count, options.rank_by_score))
+    for (const auto& signs : best_sequences(signature, weights, subsample(queries, options.exhaustive_samples),
+                                            sample_vertices(static_cast<int>(signature.rows()), 4 * options.exhaustive_samples), d,
+                                            options.seed_count, options.rank_by_score, eps))
       add_refined(signs, "exhaustive");
 
   auto better = [&](const Candidate& a, const Candidate& b) {
@@ -226,7 +240,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   auto distinct_good = [&](const std::vector<Candidate>& list, std::vector<int>& picked) {
     picked.clear();
     for (size_t k = 0; k < list.size() && static_cast<int>(picked.size()) < options.max_symmetries; ++k) {
-      if (list[k].score > options.max_score) continue;
+      if (list[k].score > options.max_score || list[k].fixed > options.max_fixed_share) continue;
       bool repeat = false;
       for (const int p : picked) repeat = repeat || scorer.same_map(list[static_cast<size_t>(p)].signs, list[k].signs);
       if (!repeat) picked.push_back(static_cast<int>(k));

@@ -34,7 +34,7 @@ struct DetectOptions {
   // Spectral shift of the shift-invert eigensolver, on the mesh scaled to area 1.
   double shift = -1e-2;
   // The sums of sections 4-4.2 run over at most this many (evenly strided) vertices.
-  int samples = 5000;
+  int samples = 2000;
   // On a mesh of several connected components, use the largest (by area) and map the other
   // vertices to themselves; without it such a mesh is refused.
   bool largest_component = false;

@@ -16,8 +16,11 @@ class NearestNeighbors {
   NearestNeighbors& operator=(const NearestNeighbors&) = delete;
 
   // For each row of `queries` (m x dim): the index of the nearest point and its squared distance.
-  // Ties go to the lower index, so results do not depend on the tree's layout.
-  void nearest(const RowMatrix& queries, Eigen::VectorXi& index, Eigen::VectorXd& squared_distance) const;
+  // The tree is built deterministically, so equal inputs give equal answers, ties included.
+  // epsilon > 0 allows an answer up to (1 + epsilon) times farther than the nearest, which makes
+  // queries far from every point (those of wrong sign sequences) much cheaper.
+  void nearest(const RowMatrix& queries, Eigen::VectorXi& index, Eigen::VectorXd& squared_distance,
+               double epsilon = 0) const;
 
   // All points within `radius` (Euclidean) of row q of `queries`, for every q: neighbours[q].
   void within(const RowMatrix& queries, double radius, std::vector<std::vector<int>>& neighbours) const;

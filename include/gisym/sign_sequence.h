@@ -19,9 +19,10 @@ RowMatrix apply_signs(const Eigen::MatrixXd& signature, const SignSequence& sign
 
 // E(S) = sum_{q in queries} w_q min_p ||S . s(q) - s(p)||^2, the nearest neighbours taken in
 // `tree` (built over the rows of the signature). w: per-vertex weights (the vertex areas).
+// epsilon > 0: approximate neighbours, at most (1 + epsilon) times too far (a cheap screening).
 double sign_sequence_energy(const NearestNeighbors& tree, const Eigen::MatrixXd& signature,
                             const Eigen::VectorXd& weights, const std::vector<int>& queries,
-                            const SignSequence& signs);
+                            const SignSequence& signs, double epsilon = 0);
 
 // The cost of matching every point to itself, sum_q w_q ||S . s(q) - s(q)||^2
 // = sum_q w_q sum_{i: S_i = -1} 4 s_i(q)^2. E(S) / this is 0 for an exact symmetry and about 1

@@ -17,6 +17,9 @@ struct DetectionOptions {
   double coupling_threshold = 0.25;
   // A candidate is a symmetry when its score E(S) / identity_energy(S) is at most this.
   double max_score = 0.35;
+  // A candidate whose map fixes more than this share of the (query) vertices is a partial
+  // symmetry, not a global one: an isometry other than the identity fixes no open region.
+  double max_fixed_share = 0.15;
   // Rank candidates by the normalised score (true) or, as the paper does, by the raw E(S).
   bool rank_by_score = true;
   // At most this many symmetries are reported.
@@ -26,6 +29,10 @@ struct DetectionOptions {
   int seed_dims = 8;
   // How many of the best seeds are refined.
   int seed_count = 6;
+  // The screening sums (E_i, E_ij, seeds, the exhaustive search) use nearest neighbours up to
+  // (1 + this) times too far: far cheaper for the far-off queries of wrong sequences. Final
+  // scores and maps are exact.
+  double screening_epsilon = 0.5;
   // Sign refinement: at most this many rounds of "map from the signs, then signs from the map".
   int refine_iterations = 8;
   // Also rank all 2^d sequences on a subsample (section 4's exhaustive search; slow for d > 16).
@@ -42,6 +49,7 @@ struct Candidate {
   double identity = 0;      // identity_energy(S)
   double score = 1;         // energy / identity: 0 exact symmetry, ~1 no better than the identity
   double consistency = 0;   // mean over coordinates of S_i <phi_i, phi_i o T>: 1 when the map agrees
+  double fixed = 0;         // share of the query vertices the map fixes (area-weighted)
   bool kept = false;        // reported as a symmetry
 };
 
