@@ -31,6 +31,7 @@ add_library(gisym SHARED
   src/negative_eigenfunctions.cpp
   src/symmetry_detection.cpp
   src/correspondence.cpp
+  src/geodesic_distortion.cpp
   src/detector.cpp
   src/options.cpp
   src/report.cpp

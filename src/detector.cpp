@@ -5,6 +5,7 @@
 
 #include "gisym/correspondence.h"
 #include "gisym/error.h"
+#include "gisym/geodesic_distortion.h"
 #include "gisym/laplacian.h"
 #include "gisym/restricted_signature.h"
 
@@ -108,10 +109,13 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   // 5. Detection.
   progress("detection: d = " + std::to_string(s.cols()));
   const std::vector<int> queries = sample_vertices(n, o.samples);
-  report.detection = detect_symmetries(s, A, queries, o.detection);
+  const Eigen::Index nonconstant = report.eigenvalues.size() - 1;
+  report.detection = detect_symmetries(s, A, queries, o.detection, evecs.rightCols(nonconstant),
+                                       report.eigenvalues.tail(nonconstant));
   timer.done("detection");
 
-  // 6. Correspondences for every vertex, in the input's own vertex order.
+  // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.
+  GeodesicDistortion geodesic(V, F, sample_vertices(n, o.distortion_sources), sample_vertices(n, o.distortion_targets));
   for (const int k : report.detection.symmetries) {
     const Candidate& c = report.detection.candidates[static_cast<size_t>(k)];
     Symmetry sym;
@@ -125,6 +129,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     for (Eigen::Index v = 0; v < local.size(); ++v) sym.map[to_input[v]] = to_input[local[v]];
     sym.fixed_share = fixed_share(local);  // over the processed component
     sym.involution_share = involution_share(local);
+    if (o.distortion_sources > 0) sym.distortion = geodesic(local);
     report.symmetries.push_back(std::move(sym));
   }
   timer.done("correspondence");

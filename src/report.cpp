@@ -118,7 +118,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
   j << "  \"candidates\": " << array(r.detection.candidates, [](const Candidate& c) {
     return "{\"sign_sequence\": " + quote(to_string(c.signs)) + ", \"source\": " + quote(c.source) +
            ", \"energy\": " + num(c.energy) + ", \"identity_energy\": " + num(c.identity) + ", \"score\": " + num(c.score) +
-           ", \"consistency\": " + num(c.consistency) + ", \"fixed_share\": " + num(c.fixed) + ", \"kept\": " + boolean(c.kept) + "}";
+           ", \"consistency\": " + num(c.consistency) + ", \"fixed_share\": " + num(c.fixed) + ", \"retention\": " + num(c.retention) + ", \"kept\": " + boolean(c.kept) + "}";
   }) << ",\n";
   size_t k = 0;
   j << "  \"symmetries\": " << array(r.symmetries, [&](const Symmetry& s) {
@@ -126,7 +126,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     return "{\"id\": " + std::to_string(id) + ", \"file\": " + quote(symmetry_file_name(id)) +
            ", \"candidate\": " + std::to_string(s.candidate) + ", \"sign_sequence\": " + quote(to_string(s.signs)) +
            ", \"energy\": " + num(s.energy) + ", \"score\": " + num(s.score) + ", \"consistency\": " + num(s.consistency) +
-           ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) + "}";
+           ", \"distortion\": " + num(s.distortion) + ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) + "}";
   }) << ",\n";
   j << "  \"timings\": {";
   first = true;

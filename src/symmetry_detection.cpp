@@ -1,6 +1,7 @@
 #include "gisym/symmetry_detection.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace gisym {
@@ -33,8 +34,12 @@ struct Scorer {
   NearestNeighbors tree;
   mutable std::map<SignSequence, std::pair<Eigen::VectorXi, Eigen::VectorXd>> cache;  // over `queries`
 
-  Scorer(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count)
-      : s(s_), w(w_), queries(q_), tree(RowMatrix(s_)) {
+  const Eigen::MatrixXd& basis;
+  const Eigen::VectorXd& basis_evals;
+
+  Scorer(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count,
+         const Eigen::MatrixXd& basis_, const Eigen::VectorXd& basis_evals_)
+      : s(s_), w(w_), queries(q_), tree(RowMatrix(s_)), basis(basis_), basis_evals(basis_evals_) {
     for (const int k : sample_vertices(static_cast<int>(q_.size()), coarse_count)) coarse.push_back(q_[static_cast<size_t>(k)]);
   }
 
@@ -87,7 +92,33 @@ struct Scorer {
       if (map[static_cast<Eigen::Index>(r)] == queries[r]) fixed += w[queries[r]];
     }
     c.fixed = fixed / total;
+    c.retention = retention(map);
     return c;
+  }
+
+  // C_jk = <phi_j, phi_k o T> over the queries; for each k, the share of column k's energy on
+  // the j whose eigenvalue is within 10% of lambda_k; the mean over k.
+  double retention(const Eigen::VectorXi& map) const {
+    const Eigen::Index K = basis.cols();
+    if (K == 0) return 0;
+    Eigen::MatrixXd P(static_cast<Eigen::Index>(queries.size()), K), Q(static_cast<Eigen::Index>(queries.size()), K);
+    for (size_t r = 0; r < queries.size(); ++r) {
+      const double sw = std::sqrt(w[queries[r]]);
+      P.row(static_cast<Eigen::Index>(r)) = sw * basis.row(queries[r]);
+      Q.row(static_cast<Eigen::Index>(r)) = sw * basis.row(map[static_cast<Eigen::Index>(r)]);
+    }
+    const Eigen::MatrixXd C = P.transpose() * Q;
+    double sum = 0;
+    for (Eigen::Index k = 0; k < K; ++k) {
+      double own = 0, all = 0;
+      for (Eigen::Index j = 0; j < K; ++j) {
+        const double c2 = C(j, k) * C(j, k);
+        all += c2;
+        if (std::abs(basis_evals[j] - basis_evals[k]) <= 0.1 * basis_evals[k]) own += c2;
+      }
+      sum += all > 0 ? own / all : 0;
+    }
+    return sum / static_cast<double>(K);
   }
 
   // Whether two sequences induce nearly the same map: their images differ, in signature space,
@@ -172,11 +203,12 @@ std::vector<int> sample_vertices(int n, int count) {
 }
 
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
-                                  const std::vector<int>& queries, const DetectionOptions& options) {
+                                  const std::vector<int>& queries, const DetectionOptions& options,
+                                  const Eigen::MatrixXd& eigenbasis, const Eigen::VectorXd& eigenvalues) {
   DetectionResult result;
   const int d = static_cast<int>(signature.cols());
 
-  const Scorer scorer(signature, weights, queries, 1000);
+  const Scorer scorer(signature, weights, queries, 1000, eigenbasis, eigenvalues);
   const double eps = options.screening_epsilon;
 
   // Sections 4.1 and 4.2 (on the coarse queries): potentially negative eigenfunctions, coupling, groups.
@@ -224,7 +256,12 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
                                             options.seed_count, options.rank_by_score, eps))
       add_refined(signs, "exhaustive");
 
+  auto eligible = [&](const Candidate& c) {
+    return c.score <= options.max_score && c.fixed <= options.max_fixed_share;
+  };
+  // Eligible candidates first.
   auto better = [&](const Candidate& a, const Candidate& b) {
+    if (eligible(a) != eligible(b)) return eligible(a);
     return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
   };
   auto select = [&]() {
@@ -240,7 +277,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   auto distinct_good = [&](const std::vector<Candidate>& list, std::vector<int>& picked) {
     picked.clear();
     for (size_t k = 0; k < list.size() && static_cast<int>(picked.size()) < options.max_symmetries; ++k) {
-      if (list[k].score > options.max_score || list[k].fixed > options.max_fixed_share) continue;
+      if (!eligible(list[k])) continue;
       bool repeat = false;
       for (const int p : picked) repeat = repeat || scorer.same_map(list[static_cast<size_t>(p)].signs, list[k].signs);
       if (!repeat) picked.push_back(static_cast<int>(k));

@@ -35,6 +35,11 @@ struct DetectOptions {
   double shift = -1e-2;
   // The sums of sections 4-4.2 run over at most this many (evenly strided) vertices.
   int samples = 2000;
+  // The geodesic distortion of each symmetry (report only) is measured from this many source
+  // vertices (evenly strided; 0: not measured) ...
+  int distortion_sources = 12;
+  // ... to this many target vertices.
+  int distortion_targets = 500;
   // On a mesh of several connected components, use the largest (by area) and map the other
   // vertices to themselves; without it such a mesh is refused.
   bool largest_component = false;
@@ -47,6 +52,7 @@ struct Symmetry {
   SignSequence signs;
   double energy = 0, score = 0, consistency = 0;
   Eigen::VectorXi map;        // #V of the input: map[i] is the image of input vertex i
+  double distortion = -1;     // mean |g(p,q) - g(T p, T q)| / sqrt(area) on sampled pairs; -1: not measured
   double fixed_share = 0;     // share of vertices with map[i] == i
   double involution_share = 0;  // share of vertices with map[map[i]] == i
 };

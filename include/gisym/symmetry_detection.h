@@ -50,6 +50,8 @@ struct Candidate {
   double score = 1;         // energy / identity: 0 exact symmetry, ~1 no better than the identity
   double consistency = 0;   // mean over coordinates of S_i <phi_i, phi_i o T>: 1 when the map agrees
   double fixed = 0;         // share of the query vertices the map fixes (area-weighted)
+  double retention = 0;     // mean over the eigenbasis of the share of phi_k o T in phi_k's own
+                            // eigenspace: 1 for an isometry (it commutes with the Laplacian)
   bool kept = false;        // reported as a symmetry
 };
 
@@ -65,8 +67,11 @@ struct DetectionResult {
 // the groups, their compositions, low-dimensional seeds and (optionally) the exhaustive search,
 // refines every candidate's signs against the map it induces, and ranks them by score.
 // signature: #V x d; weights: per-vertex areas (sum 1); queries: the vertices the sums run over.
+// eigenbasis (#V x K, A-orthonormal) and eigenvalues (K): the computed non-constant eigenpairs,
+// repeated ones included, for the retention check; empty to skip it.
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
-                                  const std::vector<int>& queries, const DetectionOptions& options);
+                                  const std::vector<int>& queries, const DetectionOptions& options,
+                                  const Eigen::MatrixXd& eigenbasis = {}, const Eigen::VectorXd& eigenvalues = {});
 
 // A deterministic subsample of at most `count` of the vertices 0..n-1 (evenly strided).
 std::vector<int> sample_vertices(int n, int count);
