@@ -1,0 +1,91 @@
+"""gisym detect on a small deterministic sample of real meshes with left-right ground truth.
+
+Sample (from ../shared/data/INDEX.tsv, rows with ground truth, sorted by path):
+  faust_bcicp_5k, tosca_bcicp_5k_iso, scape_bim: rows 0 and n//2 of each;
+  classic: the first two rows (INDEX.tsv order) with at most 5,000 vertices.
+Per mesh: gisym exits 0 and its outputs are well formed; we measure the ground-truth
+pairs' geodesic error d(T(i), j) / sqrt(area) of symmetry-0 (at most 500 pairs).
+A mesh passes when that median error is <= 0.10 (no symmetry reported = fail).
+Criterion: at least 2/3 of the sampled meshes pass (a faithful implementation of the
+paper is not perfect on near-isometric poses). The per-mesh numbers are printed.
+"""
+
+import math
+
+import pytest
+
+from evaluate import RANKED_FIRST_MEDIAN, evaluate_mesh
+from gisym_io import data_dir, read_index
+
+pytestmark = pytest.mark.data
+
+PASS_SHARE = 2.0 / 3.0
+
+
+def sample_rows(data):
+    rows = [r for r in read_index(data) if r.get("symmetry_pairs")]
+    pick = []
+    for ds in ("faust_bcicp_5k", "tosca_bcicp_5k_iso", "scape_bim"):
+        sub = sorted((r for r in rows if r["dataset"] == ds), key=lambda r: r["mesh"])
+        if sub:
+            idx = sorted({0, len(sub) // 2})
+            pick += [sub[i] for i in idx]
+    classic = [r for r in rows if r["dataset"] == "classic" and int(r["n_vertices"]) <= 5000]
+    pick += classic[:2]  # INDEX.tsv order: the organic bilateral models come first
+    return pick
+
+
+def _sample_ids():
+    d = data_dir()
+    if not (d / "INDEX.tsv").is_file():
+        return ["no-data"]
+    return [r["mesh"] for r in sample_rows(d)]
+
+
+SAMPLE = _sample_ids()
+_RESULTS = {}
+
+
+@pytest.fixture(scope="module")
+def results(gisym_bin, data_dir, tmp_path_factory):
+    rows = {r["mesh"]: r for r in sample_rows(data_dir)}
+    base = tmp_path_factory.mktemp("real")
+
+    def get(mesh_id):
+        if mesh_id not in _RESULTS:
+            r = rows[mesh_id]
+            out = base / mesh_id.replace("/", "__")
+            _RESULTS[mesh_id] = evaluate_mesh(data_dir / r["mesh"], data_dir / r["symmetry_pairs"],
+                                              out, timeout=300)
+        return _RESULTS[mesh_id]
+
+    get.rows = rows
+    return get
+
+
+@pytest.mark.parametrize("mesh_id", SAMPLE)
+def test_real_mesh_runs(results, mesh_id):
+    r = results(mesh_id)
+    assert r["ok"], "%s: %s" % (mesh_id, r["error"])
+
+
+def test_left_right_ranked_first_on_most(results, capsys):
+    rows = results.rows
+    res = [results(m) for m in rows]
+    lines = ["", "%-40s %6s %6s %5s %8s %8s %8s %8s" % (
+        "mesh", "V", "sec", "syms", "median0", "<=0.05", "<=0.10", "best_med")]
+    for m, r in zip(rows, res):
+        if not r["ok"]:
+            lines.append("%-40s %6d %6.1f  FAILED: %s" % (m, r["vertices"], r["seconds"] or 0,
+                                                        r["error"][:80]))
+            continue
+        lines.append("%-40s %6d %6.1f %5d %8.3f %8.3f %8.3f %8.3f" % (
+            m, r["vertices"], r["seconds"], r["n_symmetries"], r["median0"], r["within05"],
+            r["within10"], r["best_median"]))
+    passed = [m for m, r in zip(rows, res) if r["ok"] and r["ranked_first"]]
+    need = math.ceil(PASS_SHARE * len(rows))
+    lines.append("symmetry-0 median error <= %.2f sqrt(area): %d of %d (need %d)"
+                 % (RANKED_FIRST_MEDIAN, len(passed), len(rows), need))
+    with capsys.disabled():
+        print("\n".join(lines))
+    assert len(passed) >= need, "\n".join(lines)
