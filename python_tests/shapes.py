@@ -284,17 +284,26 @@ def mobius(n_u=120, n_v=23, half_width=0.8):
 # no symmetry
 
 
-def asymmetric(subdivisions=4, seed=2, n_bumps=7):
+ASYM_LIMBS = (1.0, 0.7, 0.45)  # protrusion amplitudes: three limbs of different lengths
+
+
+def asymmetric(subdivisions=4, seed=4, n_bumps=5):
+    """An ellipsoid with three limbs of different lengths and a few bumps, all in random
+    (seeded) directions: no symmetry. Bumps alone are not enough: intrinsically a bumpy
+    sphere stays within a few percent of a sphere, which has every reflection; limbs of
+    different lengths make every self-map distort geodesic distances a lot."""
     U, F = icosphere(subdivisions)
     rng = np.random.default_rng(seed)
+    limb_dirs = rng.normal(size=(len(ASYM_LIMBS), 3))
+    s = 1.0 + gaussian_bumps(U, limb_dirs, ASYM_LIMBS, [0.3] * len(ASYM_LIMBS))
     centers = rng.normal(size=(n_bumps, 3))
-    amps = rng.uniform(0.25, 0.5, size=n_bumps)
-    widths = rng.uniform(0.45, 0.75, size=n_bumps)
-    s = 1.0 + gaussian_bumps(U, centers, amps, widths)
+    amps = rng.uniform(0.15, 0.3, size=n_bumps)
+    widths = rng.uniform(0.4, 0.7, size=n_bumps)
+    s += gaussian_bumps(U, centers, amps, widths)
     V = U * np.array([1.0, 1.3, 1.7])[None, :] * s[:, None]
     return Shape("asymmetric", V, F, {},
-                 "ellipsoid with %d random (seed %d) low-frequency bumps: no symmetry"
-                 % (n_bumps, seed))
+                 "ellipsoid with three limbs of different lengths and %d bumps in random "
+                 "(seed %d) directions: no symmetry" % (n_bumps, seed))
 
 
 GENERATORS = {

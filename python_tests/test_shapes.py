@@ -130,3 +130,33 @@ def test_mobius_spectrum_is_mostly_repeated():
     rep[:-1] |= rel < 0.02
     simple = np.flatnonzero(~rep) + 1  # 1-based, the constant eigenfunction is 0
     assert list(simple[simple < 30]) == [5, 6], simple
+
+
+def _fibonacci_sphere(n):
+    k = np.arange(n) + 0.5
+    phi = np.arccos(1 - 2 * k / n)
+    th = np.pi * (1 + 5 ** 0.5) * k
+    return np.stack([np.cos(th) * np.sin(phi), np.sin(th) * np.sin(phi), np.cos(phi)], axis=1)
+
+
+def test_asymmetric_shape_has_no_mirror_plane():
+    """No plane through the centroid mirrors the asymmetric shape onto itself: for every
+    plane, 5% of the mirrored vertices land more than 2 mean edge lengths from any vertex
+    and some land more than 4 away (the limbs do not match)."""
+    from scipy.spatial import cKDTree
+
+    sh = shapes.make("asymmetric")
+    h = mean_edge(sh.V, sh.F)
+    P = sh.V - sh.V.mean(0)
+    tree = cKDTree(P)
+    p95, dmax = np.inf, np.inf
+    for nrm in _fibonacci_sphere(400):
+        d = tree.query(P - 2 * np.outer(P @ nrm, nrm))[0]
+        p95 = min(p95, np.percentile(d, 95))
+        dmax = min(dmax, d.max())
+    assert p95 > 2 * h and dmax > 4 * h, (p95, dmax, h)
+    # while the plain body's mirror plane x = 0 is exact
+    pb = shapes.make("plain_body")
+    P = pb.V - pb.V.mean(0)
+    Q = P * np.array([-1.0, 1.0, 1.0])
+    assert cKDTree(P).query(Q)[0].max() < 1e-9
