@@ -23,6 +23,7 @@ find_package(Cholmod REQUIRED)           # SuiteSparse 5.12 ships no CMake confi
 add_library(gisym SHARED
   src/read_mesh.cpp
   src/validate_mesh.cpp
+  src/edge_graph.cpp
   src/laplacian.cpp
   src/laplace_spectrum.cpp
   src/restricted_signature.cpp

@@ -27,7 +27,7 @@ ALL_SHAPES = ONE_SYMMETRY + ["two_symmetries", "asymmetric"]
 # The Moebius strip's spectrum is almost entirely made of (near-)repeated pairs: with
 # the default 2% repeat tolerance only eigenfunctions 5 and 6 of the first 80 are
 # simple (see test_shapes.py), so the restricted signature has d = 2.
-EXTRA_ARGS = {"mobius": ["--dims", "2"]}
+EXTRA_ARGS = {}  # every shape runs with the default options
 
 
 class Case:

@@ -82,7 +82,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   Eigen::SparseMatrix<double> K;
   Eigen::VectorXd A;
   if (o.laplacian == LaplacianKind::Belkin)
-    belkin_laplacian(V, F, o.belkin_hs, o.belkin_rho, K, A);
+    belkin_laplacian(V, F, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, K, A);
   else
     cotan_laplacian(V, F, K, A);
   timer.done("laplacian");
@@ -95,8 +95,8 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     progress("eigensolve: " + std::to_string(count) + " eigenpairs");
     laplace_spectrum(K, A, count, o.shift, report.eigenvalues, evecs, &report.spectrum);
     report.signature = non_repeated_eigenvalues(report.eigenvalues, o.repeat_tolerance, o.dims, &report.repeated);
-    if (static_cast<int>(report.signature.size()) >= o.dims || count >= n - 1) break;
-    count = std::min(count + o.dims, n - 1);
+    if (static_cast<int>(report.signature.size()) >= o.dims || count >= std::min(n - 1, o.max_eigenpairs)) break;
+    count = std::min({count + o.dims, n - 1, o.max_eigenpairs});
   }
   if (report.signature.empty())
     throw computation_error("signature", "no non-repeated eigenvalue among the first " + std::to_string(count));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "gisym/edge_graph.h"
 #include "gisym/nearest_neighbors.h"
 
 namespace gisym {
@@ -19,7 +20,7 @@ Eigen::VectorXd vertex_areas(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F)
   return A;
 }
 
-void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho,
+void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho, bool geodesic,
                       Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A) {
   A = vertex_areas(V, F);
   double edge_sum = 0;
@@ -28,18 +29,37 @@ void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double
   const double h = hs * edge_sum / (3.0 * static_cast<double>(F.rows()));
   const double scale = 4.0 / (M_PI * h * h * h * h);
 
-  const RowMatrix points = V;
-  NearestNeighbors tree(points);
-  std::vector<std::vector<int>> neighbours;
-  tree.within(points, rho * h, neighbours);
+  // neighbours[i]: (j, d_ij) for every j within rho * h.
+  std::vector<std::vector<std::pair<int, double>>> neighbours(static_cast<size_t>(V.rows()));
+  if (geodesic) {
+    // Neighbours reached along the surface; the kernel still uses their Euclidean distance,
+    // which within a few h is the geodesic one (edge paths zig-zag: they exceed it by up to
+    // about 15%, hence the slack in the search radius).
+    const EdgeGraph graph(V, F);
+    std::vector<std::pair<int, double>> reached;
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      graph.within(static_cast<int>(i), 1.25 * rho * h, reached);
+      for (const auto& [j, path] : reached) {
+        const double d = (V.row(i) - V.row(j)).norm();
+        if (d < rho * h) neighbours[static_cast<size_t>(i)].emplace_back(j, d);
+      }
+    }
+  } else {
+    const RowMatrix points = V;
+    std::vector<std::vector<int>> close;
+    NearestNeighbors(points).within(points, rho * h, close);
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      for (const int j : close[static_cast<size_t>(i)])
+        neighbours[static_cast<size_t>(i)].emplace_back(j, (V.row(i) - V.row(j)).norm());
+  }
 
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(V.rows());
   for (Eigen::Index i = 0; i < V.rows(); ++i) {
     if (A[i] == 0) continue;  // an unreferenced vertex has no area and no interaction
-    for (const int j : neighbours[i]) {
+    for (const auto& [j, d] : neighbours[static_cast<size_t>(i)]) {
       if (j <= i || A[j] == 0) continue;
-      const double d2 = (V.row(i) - V.row(j)).squaredNorm();
+      const double d2 = d * d;
       const double w = std::exp(-d2 / (h * h)) * scale * A[i] * A[j];
       triplets.emplace_back(static_cast<int>(i), j, -w);
       triplets.emplace_back(j, static_cast<int>(i), -w);

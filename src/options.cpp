@@ -64,7 +64,16 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  }},
       GISYM_REAL("belkin-hs", belkin_hs, 0.1, 100, "Belkin-Sun-Wang kernel width h, in mean edge lengths"),
       GISYM_REAL("belkin-rho", belkin_rho, 0.5, 20, "Belkin-Sun-Wang cut-off radius, in units of h"),
+      OptionSpec{"belkin-distance", "geodesic|euclidean",
+                 "distances of the Belkin-Sun-Wang kernel: along the surface or straight (the paper's)",
+                 [](const DetectOptions& o) { return std::string(o.belkin_geodesic ? "geodesic" : "euclidean"); },
+                 [](DetectOptions& o, const std::string& v) {
+                   if (v == "geodesic") o.belkin_geodesic = true;
+                   else if (v == "euclidean") o.belkin_geodesic = false;
+                   else throw std::invalid_argument("expected geodesic or euclidean, got '" + v + "'");
+                 }},
       GISYM_INT("eigenpairs", eigenpairs, 2, 100000, "eigenpairs computed first (more while fewer than d are non-repeated)"),
+      GISYM_INT("max-eigenpairs", max_eigenpairs, 2, 100000, "most eigenpairs computed while looking for d non-repeated ones"),
       GISYM_INT("dims", dims, 1, 200, "d: non-repeated eigenvalues in the restricted signature"),
       GISYM_REAL("repeat-tol", repeat_tolerance, 0, 1, "relative eigenvalue gap below which eigenvalues count as repeated"),
       GISYM_REAL("shift", shift, -1e6, -1e-12, "spectral shift of the shift-invert eigensolver (area-1 mesh)"),

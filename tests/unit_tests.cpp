@@ -151,7 +151,13 @@ int main() {
   test_sphere_spectrum(
       "belkin",
       [](const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A) {
-        gisym::belkin_laplacian(V, F, 2.0, 3.0, K, A);
+        gisym::belkin_laplacian(V, F, 2.0, 3.0, false, K, A);
+      },
+      0.05);
+  test_sphere_spectrum(
+      "belkin-geodesic",
+      [](const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A) {
+        gisym::belkin_laplacian(V, F, 2.0, 3.0, true, K, A);
       },
       0.05);
   std::printf("%d passed, %d failed\n", checks - failures, failures);

@@ -24,9 +24,15 @@ struct DetectOptions {
   double belkin_hs = 2.0;
   // Belkin-Sun-Wang cut-off radius, in units of h (its authors' default: 3).
   double belkin_rho = 3.0;
+  // Belkin-Sun-Wang distances: along the surface (edge paths; its authors' geodesic variant) or
+  // Euclidean (the paper's). Euclidean kernels bridge limbs that nearly touch.
+  bool belkin_geodesic = true;
   // Eigenpairs computed first (the constant one included); more are computed while fewer than
   // `dims` non-repeated ones are found.
   int eigenpairs = 30;
+  // ... but never more than this many: a shape whose spectrum is mostly repeated (a nearly
+  // rotational one) then gets a signature of fewer than d coordinates (the report says so).
+  int max_eigenpairs = 120;
   // d: the number of non-repeated eigenvalues in the restricted signature (the paper's 15).
   int dims = 15;
   // Relative gap below which neighbouring eigenvalues count as repeated (paper, section 5).

@@ -4,15 +4,13 @@
 #include <map>
 #include <vector>
 
+#include "gisym/edge_graph.h"
+
 namespace gisym {
 
-// Shortest-path distances along the edges of F from `source` to every vertex (Dijkstra), in the
-// units of V. On a fine mesh they exceed the true geodesic distance by a few per cent, alike for
-// every pair, which is harmless when comparing distances with each other.
-Eigen::VectorXd edge_distances(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int source);
-
 // Geodesic distortion of a map T: the mean over p in `sources` and q in `targets` of
-// |g(p, q) - g(T(p), T(q))|, divided by sqrt(total area). 0 for an isometry. Distance fields are
+// |g(p, q) - g(T(p), T(q))|, divided by sqrt(total area), g the edge-path distance (EdgeGraph;
+// a few per cent above the true geodesic, alike for both terms). 0 for an isometry. Fields are
 // cached per source vertex, so evaluating many maps on one mesh is cheap.
 class GeodesicDistortion {
  public:
@@ -22,8 +20,7 @@ class GeodesicDistortion {
 
  private:
   const Eigen::VectorXd& field(int source);
-  const Eigen::MatrixXd& V_;
-  const Eigen::MatrixXi& F_;
+  EdgeGraph graph_;
   std::vector<int> sources_, targets_;
   double scale_;
   std::map<int, Eigen::VectorXd> fields_;

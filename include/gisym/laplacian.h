@@ -11,11 +11,15 @@ namespace gisym {
 Eigen::VectorXd vertex_areas(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
 
 // Belkin-Sun-Wang mesh Laplacian (SoCG 2008) with its authors' constants: kernel width
-// h = hs * mean edge length, pairs of vertices closer than rho * h (Euclidean) interact with
+// h = hs * mean edge length, pairs of vertices closer than rho * h interact with
 //   W_ij = exp(-d_ij^2 / h^2) * 4 / (pi h^4) * A_i * A_j,   K = diag(sum_j W_ij) - W.
+// d_ij is the Euclidean distance. With `geodesic`, only pairs connected along the surface within
+// about rho * h interact (edge paths; close to its authors' geodesic variant), so that parts that
+// touch only in space (an arm resting near the torso) are not bridged; without, every pair
+// closer than rho * h in space does (the paper's).
 // Inputs: V (#V x 3), F (#F x 3). Outputs: K (#V x #V, symmetric PSD), A (#V).
 // Units: eigenvalues in 1 / length^2 (scale the mesh to area 1 first for scale-free values).
-void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho,
+void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho, bool geodesic,
                       Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A);
 
 // Cotangent Laplacian (Pinkall-Polthier): K_ij = -(cot a_ij + cot b_ij) / 2, K_ii = -sum_j K_ij.

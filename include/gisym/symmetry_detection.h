@@ -16,7 +16,7 @@ struct DetectionOptions {
   // Normalised E_ij and E_ji both above this: i and j are coupled (paper, 4.2).
   double coupling_threshold = 0.25;
   // A candidate is a symmetry when its score E(S) / identity_energy(S) is at most this.
-  double max_score = 0.35;
+  double max_score = 0.15;
   // A candidate whose map fixes more than this share of the (query) vertices is a partial
   // symmetry, not a global one: an isometry other than the identity fixes no open region.
   double max_fixed_share = 0.15;
