@@ -89,6 +89,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  "normalised E_ij and E_ji above which two eigenfunctions are coupled (paper 4.2)"),
       GISYM_REAL("max-score", detection.max_score, 0, 10,
                  "largest score E(S)/E_identity(S) reported as a symmetry"),
+      GISYM_REAL("max-coordinate-score", detection.max_coordinate_score, 0, 10,
+                 "largest median per-coordinate negation residual reported as a symmetry"),
       GISYM_REAL("max-fixed-share", detection.max_fixed_share, 0, 1,
                  "largest share of vertices a symmetry may fix (more: a partial symmetry)"),
       OptionSpec{"rank", "score|energy", "rank candidates by normalised score or by the paper's raw E(S)",

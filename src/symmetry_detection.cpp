@@ -93,6 +93,20 @@ struct Scorer {
     }
     c.fixed = fixed / total;
     c.retention = retention(map);
+    std::vector<double> per;
+    for (size_t i = 0; i < signs.size(); ++i) {
+      if (signs[i] > 0) continue;
+      double num = 0, den = 0;
+      for (size_t r = 0; r < queries.size(); ++r) {
+        const int q = queries[r];
+        const double a = s(q, static_cast<Eigen::Index>(i)), b = s(map[static_cast<Eigen::Index>(r)], static_cast<Eigen::Index>(i));
+        num += w[q] * (a + b) * (a + b);
+        den += w[q] * 4 * a * a;
+      }
+      per.push_back(num / den);
+    }
+    std::sort(per.begin(), per.end());
+    c.coordinate_score = per.empty() ? 1.0 : per[per.size() / 2];
     return c;
   }
 
@@ -257,7 +271,8 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
       add_refined(signs, "exhaustive");
 
   auto eligible = [&](const Candidate& c) {
-    return c.score <= options.max_score && c.fixed <= options.max_fixed_share;
+    return c.score <= options.max_score && c.coordinate_score <= options.max_coordinate_score &&
+           c.fixed <= options.max_fixed_share;
   };
   // Eligible candidates first.
   auto better = [&](const Candidate& a, const Candidate& b) {

@@ -15,8 +15,11 @@ struct DetectionOptions {
   double negative_threshold = 0.25;
   // Normalised E_ij and E_ji both above this: i and j are coupled (paper, 4.2).
   double coupling_threshold = 0.25;
-  // A candidate is a symmetry when its score E(S) / identity_energy(S) is at most this.
-  double max_score = 0.15;
+  // A candidate is a symmetry when its score E(S) / identity_energy(S) is at most this ...
+  double max_score = 0.3;
+  // ... and its coordinate score (the median over its negated coordinates of how well the map
+  // negates each; robust to a few eigenfunctions that mix) is at most this.
+  double max_coordinate_score = 0.075;
   // A candidate whose map fixes more than this share of the (query) vertices is a partial
   // symmetry, not a global one: an isometry other than the identity fixes no open region.
   double max_fixed_share = 0.15;
@@ -49,6 +52,8 @@ struct Candidate {
   double identity = 0;      // identity_energy(S)
   double score = 1;         // energy / identity: 0 exact symmetry, ~1 no better than the identity
   double consistency = 0;   // mean over coordinates of S_i <phi_i, phi_i o T>: 1 when the map agrees
+  double coordinate_score = 1;  // median over the negated coordinates i of
+                                // sum_q w_q (s_i(q) + s_i(T q))^2 / sum_q w_q 4 s_i(q)^2
   double fixed = 0;         // share of the query vertices the map fixes (area-weighted)
   double retention = 0;     // mean over the eigenbasis of the share of phi_k o T in phi_k's own
                             // eigenspace: 1 for an isometry (it commutes with the Laplacian)
