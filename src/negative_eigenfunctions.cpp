@@ -4,7 +4,7 @@
 #include <map>
 #include <numeric>
 
-#include "gisym/nearest_neighbors.h"
+#include "gisym/sign_sequence.h"
 
 namespace gisym {
 namespace {
@@ -14,18 +14,11 @@ namespace {
 // negate `flip` (one of `keep`).
 double flip_energy(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std::vector<int>& queries,
                    const std::vector<int>& keep, int flip, double epsilon) {
-  RowMatrix data = s.cwiseAbs();
+  Eigen::MatrixXd data = s.cwiseAbs();
   for (const int c : keep) data.col(c) = s.col(c);
-  RowMatrix q(static_cast<Eigen::Index>(queries.size()), s.cols());
-  for (size_t r = 0; r < queries.size(); ++r) q.row(static_cast<Eigen::Index>(r)) = data.row(queries[r]);
-  q.col(flip) *= -1.0;
-  NearestNeighbors tree(data);
-  Eigen::VectorXi index;
-  Eigen::VectorXd d2;
-  tree.nearest(q, index, d2, epsilon);
-  double energy = 0;
-  for (size_t r = 0; r < queries.size(); ++r) energy += w[queries[r]] * d2[static_cast<Eigen::Index>(r)];
-  return energy;
+  SignSequence signs(static_cast<size_t>(s.cols()), 1);
+  signs[static_cast<size_t>(flip)] = -1;
+  return sign_sequence_energy(NearestNeighbors(RowMatrix(data)), data, w, queries, signs, epsilon);
 }
 
 // The cost of negating coordinate c at every query point: sum_q w_q 4 s_c(q)^2.
