@@ -19,7 +19,7 @@ struct DetectionOptions {
   double max_score = 0.3;
   // ... and its coordinate score (the median over its negated coordinates of how well the map
   // negates each; robust to a few eigenfunctions that mix) is at most this.
-  double max_coordinate_score = 0.075;
+  double max_coordinate_score = 0.09;
   // A candidate whose map fixes more than this share of the (query) vertices is a partial
   // symmetry, not a global one: an isometry other than the identity fixes no open region.
   double max_fixed_share = 0.15;
