@@ -280,6 +280,9 @@ def test_largest_component(gisym_bin, tmp_path):
     assert res.returncode == 0, res.stderr
     out = validate_outputs(tmp_path / "out", n)
     assert out.report["mesh"]["components"] == 2
+    assert out.report["mesh"]["used_largest_component"] is True
+    assert any("largest of 2 components" in note and "%d vertices" % n_small in note
+               for note in out.report["notes"]), out.report["notes"]
     assert out.maps, "no symmetry found on the largest component (an exactly symmetric egg)"
     small = np.arange(n_small)
     for m in out.maps:

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <vector>
 
 #include "gisym/error.h"
 #include "gisym/options.h"
@@ -76,6 +77,25 @@ std::string symmetry_file_name(size_t k) { return "symmetry-" + std::to_string(k
 
 }  // namespace
 
+// What a user should know about how the input was processed, one sentence each.
+std::vector<std::string> notes(const DetectReport& r, const DetectOptions& options) {
+  std::vector<std::string> out;
+  if (r.read.polygon_faces > 0) out.push_back(std::to_string(r.read.polygon_faces) + " polygon faces were fan-triangulated");
+  if (r.read.rejected_faces > 0) out.push_back(std::to_string(r.read.rejected_faces) + " faces with fewer than 3 corners were ignored");
+  if (r.mesh.degenerate_faces > 0) out.push_back(std::to_string(r.mesh.degenerate_faces) + " degenerate (zero-area) faces were dropped");
+  if (r.mesh.unreferenced_vertices > 0)
+    out.push_back(std::to_string(r.mesh.unreferenced_vertices) + " vertices used by no face map to themselves");
+  if (r.used_largest_component)
+    out.push_back("the largest of " + std::to_string(r.mesh.components) + " components was processed; the " +
+                  std::to_string(r.mesh.vertices - r.used_vertices - r.mesh.unreferenced_vertices) +
+                  " vertices of the others map to themselves");
+  if (static_cast<int>(r.signature.size()) < options.dims)
+    out.push_back("only " + std::to_string(r.signature.size()) + " of the first " + std::to_string(r.eigenvalues.size()) +
+                  " eigenvalues are non-repeated: the signature has d = " + std::to_string(r.signature.size()) +
+                  " instead of " + std::to_string(options.dims));
+  return out;
+}
+
 std::string report_json(const DetectReport& r, const DetectOptions& options) {
   std::ostringstream j;
   j << "{\n  \"status\": \"ok\",\n";
@@ -84,6 +104,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
                                                         : std::to_string(r.symmetries.size()) + " symmetr" +
                                                               (r.symmetries.size() == 1 ? "y" : "ies") + " found")
     << ",\n";
+  j << "  \"notes\": " << array(notes(r, options), quote) << ",\n";
   j << "  \"mesh\": {\"path\": " << quote(r.mesh_path) << ", \"vertices\": " << r.mesh.vertices
     << ", \"faces\": " << r.mesh.faces << ", \"area\": " << num(r.mesh.area) << ", \"components\": " << r.mesh.components
     << ", \"polygon_faces\": " << r.read.polygon_faces << ", \"rejected_faces\": " << r.read.rejected_faces
