@@ -100,7 +100,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
   std::ostringstream j;
   j << "{\n  \"status\": \"ok\",\n";
   j << "  \"gisym_version\": " << quote(GISYM_VERSION) << ",\n";
-  j << "  \"message\": " << quote(r.symmetries.empty() ? "no good symmetry found (every candidate's score is above max-score)"
+  j << "  \"message\": " << quote(r.symmetries.empty() ? "no good symmetry found (no candidate passes max-score, max-coordinate-score and max-fixed-share)"
                                                         : std::to_string(r.symmetries.size()) + " symmetr" +
                                                               (r.symmetries.size() == 1 ? "y" : "ies") + " found")
     << ",\n";
