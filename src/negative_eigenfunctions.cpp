@@ -23,9 +23,9 @@ double flip_energy(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std
 
 // The cost of negating coordinate c at every query point: sum_q w_q 4 s_c(q)^2.
 double flip_cost(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std::vector<int>& queries, int c) {
-  double cost = 0;
-  for (const int q : queries) cost += w[q] * 4.0 * s(q, c) * s(q, c);
-  return cost;
+  SignSequence signs(static_cast<size_t>(s.cols()), 1);
+  signs[static_cast<size_t>(c)] = -1;
+  return identity_energy(s, w, queries, signs);
 }
 
 }  // namespace

@@ -15,16 +15,20 @@ RowMatrix apply_signs(const Eigen::MatrixXd& signature, const SignSequence& sign
   return flipped;
 }
 
-double sign_sequence_energy(const NearestNeighbors& tree, const Eigen::MatrixXd& signature,
-                            const Eigen::VectorXd& weights, const std::vector<int>& queries,
-                            const SignSequence& signs, double epsilon) {
+RowMatrix signed_queries(const Eigen::MatrixXd& signature, const std::vector<int>& queries, const SignSequence& signs) {
   RowMatrix q(static_cast<Eigen::Index>(queries.size()), signature.cols());
   for (size_t r = 0; r < queries.size(); ++r) q.row(static_cast<Eigen::Index>(r)) = signature.row(queries[r]);
   for (size_t c = 0; c < signs.size(); ++c)
     if (signs[c] < 0) q.col(static_cast<Eigen::Index>(c)) *= -1.0;
+  return q;
+}
+
+double sign_sequence_energy(const NearestNeighbors& tree, const Eigen::MatrixXd& signature,
+                            const Eigen::VectorXd& weights, const std::vector<int>& queries,
+                            const SignSequence& signs, double epsilon) {
   Eigen::VectorXi index;
   Eigen::VectorXd d2;
-  tree.nearest(q, index, d2, epsilon);
+  tree.nearest(signed_queries(signature, queries, signs), index, d2, epsilon);
   double energy = 0;
   for (size_t r = 0; r < queries.size(); ++r) energy += weights[queries[r]] * d2[static_cast<Eigen::Index>(r)];
   return energy;

@@ -24,6 +24,12 @@ SignSequence from_mask(unsigned long mask, int d) {
   return s;
 }
 
+std::vector<int> subsample(const std::vector<int>& items, int count) {
+  std::vector<int> out;
+  for (const int k : sample_vertices(static_cast<int>(items.size()), count)) out.push_back(items[static_cast<size_t>(k)]);
+  return out;
+}
+
 // The scoring context: the signature, its kd-tree over every vertex, and two query sets: all
 // the queries (for scores) and a subsample of them (for the many maps sign refinement needs).
 struct Scorer {
@@ -39,18 +45,13 @@ struct Scorer {
 
   Scorer(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count,
          const Eigen::MatrixXd& basis_, const Eigen::VectorXd& basis_evals_)
-      : s(s_), w(w_), queries(q_), tree(RowMatrix(s_)), basis(basis_), basis_evals(basis_evals_) {
-    for (const int k : sample_vertices(static_cast<int>(q_.size()), coarse_count)) coarse.push_back(q_[static_cast<size_t>(k)]);
-  }
+      : s(s_), w(w_), queries(q_), coarse(subsample(q_, coarse_count)), tree(RowMatrix(s_)), basis(basis_),
+        basis_evals(basis_evals_) {}
 
   // The map the signs induce on `on` (its nearest neighbours) and the squared distances.
   void induced_map(const SignSequence& signs, const std::vector<int>& on, Eigen::VectorXi& map,
                    Eigen::VectorXd& d2, double epsilon = 0) const {
-    RowMatrix q(static_cast<Eigen::Index>(on.size()), s.cols());
-    for (size_t r = 0; r < on.size(); ++r) q.row(static_cast<Eigen::Index>(r)) = s.row(on[r]);
-    for (size_t c = 0; c < signs.size(); ++c)
-      if (signs[c] < 0) q.col(static_cast<Eigen::Index>(c)) *= -1.0;
-    tree.nearest(q, map, d2, epsilon);
+    tree.nearest(signed_queries(s, on, signs), map, d2, epsilon);
   }
   const std::pair<Eigen::VectorXi, Eigen::VectorXd>& full_map(const SignSequence& signs) const {
     auto it = cache.find(signs);
@@ -196,12 +197,6 @@ std::vector<SignSequence> best_sequences(const Eigen::MatrixXd& s, const Eigen::
     best.push_back(full);
   }
   return best;
-}
-
-std::vector<int> subsample(const std::vector<int>& items, int count) {
-  std::vector<int> out;
-  for (const int k : sample_vertices(static_cast<int>(items.size()), count)) out.push_back(items[static_cast<size_t>(k)]);
-  return out;
 }
 
 }  // namespace

@@ -17,6 +17,9 @@ std::string to_string(const SignSequence& signs);
 // The coordinates of `signature` multiplied by `signs`: row q is S . s(q).
 RowMatrix apply_signs(const Eigen::MatrixXd& signature, const SignSequence& signs);
 
+// The same for the rows `queries` only: row r is S . s(queries[r]).
+RowMatrix signed_queries(const Eigen::MatrixXd& signature, const std::vector<int>& queries, const SignSequence& signs);
+
 // E(S) = sum_{q in queries} w_q min_p ||S . s(q) - s(p)||^2, the nearest neighbours taken in
 // `tree` (built over the rows of the signature). w: per-vertex weights (the vertex areas).
 // epsilon > 0: approximate neighbours, at most (1 + epsilon) times too far (a cheap screening).
