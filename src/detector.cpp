@@ -55,12 +55,12 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
 
   // 1. Validate; keep one component; scale to area 1 (makes every threshold scale-free).
   Eigen::MatrixXi F_all = F_in;
-  validate_mesh(path, V_in, F_all, report.mesh);
+  Eigen::VectorXi labels;
+  validate_mesh(path, V_in, F_all, report.mesh, &labels);
   if (report.mesh.components > 1 && !o.largest_component)
     throw input_error(path, "has " + std::to_string(report.mesh.components) +
                                 " connected components (use --largest-component to process the largest)");
-  Eigen::VectorXi labels;
-  const int components = connected_components(static_cast<int>(V_in.rows()), F_all, labels);
+  const int components = report.mesh.components;
   const int keep = largest_component(V_in, F_all, labels, components);
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;

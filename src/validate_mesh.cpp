@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include "gisym/error.h"
 
@@ -51,7 +52,8 @@ int connected_components(int num_vertices, const Eigen::MatrixXi& F, Eigen::Vect
   return count;
 }
 
-void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::MatrixXi& F, MeshInfo& info) {
+void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::MatrixXi& F, MeshInfo& info,
+                   Eigen::VectorXi* component_labels) {
   info = MeshInfo();
   info.vertices = static_cast<int>(V.rows());
   info.faces = static_cast<int>(F.rows());
@@ -83,6 +85,7 @@ void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::Mat
   info.components = connected_components(info.vertices, F, labels);
   info.unreferenced_vertices = static_cast<int>((labels.array() < 0).count());
   info.area = surface_area(V, F);
+  if (component_labels) *component_labels = std::move(labels);
 }
 
 int largest_component(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXi& labels,

@@ -23,8 +23,10 @@ int connected_components(int num_vertices, const Eigen::MatrixXi& F, Eigen::Vect
 
 // Checks V, F for: finite coordinates, face indices in range, at least one non-degenerate face.
 // Drops degenerate faces from F (zero area relative to the mesh scale, or a repeated corner).
-// Throws gisym::Error (Input) naming `file` and the problem. Fills `info`.
-void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::MatrixXi& F, MeshInfo& info);
+// Throws gisym::Error (Input) naming `file` and the problem. Fills `info`, and `labels` (optional)
+// with the connected_components() labels of the kept faces.
+void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::MatrixXi& F, MeshInfo& info,
+                   Eigen::VectorXi* labels = nullptr);
 
 // Keeps the component `label` of `labels`: Vc, Fc are the sub-mesh and `to_input[k]` is the
 // input index of sub-mesh vertex k.
