@@ -32,6 +32,7 @@ add_library(gisym SHARED
   src/negative_eigenfunctions.cpp
   src/symmetry_detection.cpp
   src/correspondence.cpp
+  src/map_refinement.cpp
   src/geodesic_distortion.cpp
   src/detector.cpp
   src/options.cpp

@@ -89,7 +89,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
 
   // 3. Spectrum: more eigenpairs while fewer than d non-repeated ones are found.
   const int n = static_cast<int>(V.rows());
-  int count = std::min(std::max(o.eigenpairs, o.dims + 2), n - 1);
+  int count = std::min(std::max({o.eigenpairs, o.dims + 2, o.refine_basis}), n - 1);
   Eigen::MatrixXd evecs;
   for (;;) {
     progress("eigensolve: " + std::to_string(count) + " eigenpairs");
@@ -109,9 +109,11 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   // 5. Detection.
   progress("detection: d = " + std::to_string(s.cols()));
   const std::vector<int> queries = sample_vertices(n, o.samples);
-  const Eigen::Index nonconstant = report.eigenvalues.size() - 1;
-  report.detection = detect_symmetries(s, A, queries, o.detection, evecs.rightCols(nonconstant),
-                                       report.eigenvalues.tail(nonconstant));
+  // The refinement basis: the first refine_basis eigenpairs, the constant one left out (every
+  // map keeps it).
+  const Eigen::Index basis_size = o.refine_basis > 1 ? std::min<Eigen::Index>(o.refine_basis, evecs.cols()) - 1 : 0;
+  const Eigen::MatrixXd basis = evecs.middleCols(1, basis_size);
+  report.detection = detect_symmetries(s, A, queries, o.detection, basis, report.eigenvalues.segment(1, basis_size));
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.
@@ -124,7 +126,9 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     sym.energy = c.energy;
     sym.score = c.score;
     sym.consistency = c.consistency;
-    const Eigen::VectorXi local = symmetry_correspondence(s, c.signs);
+    const Eigen::VectorXi local = c.functional_map.size() > 0
+                                      ? map_from_functional_map(basis, c.functional_map, o.detection.refinement.checks)
+                                      : symmetry_correspondence(s, c.signs);
     sym.map = Eigen::VectorXi::LinSpaced(V_in.rows(), 0, static_cast<int>(V_in.rows()) - 1);
     for (Eigen::Index v = 0; v < local.size(); ++v) sym.map[to_input[v]] = to_input[local[v]];
     sym.fixed_share = fixed_share(local);  // over the processed component

@@ -100,6 +100,14 @@ const std::vector<OptionSpec>& detect_option_specs() {
                    else if (v == "energy") o.detection.rank_by_score = false;
                    else throw std::invalid_argument("expected score or energy, got '" + v + "'");
                  }},
+      GISYM_INT("refine-basis", refine_basis, 0, 100000,
+                 "eigenfunctions the maps are refined in, ZoomOut-style (0: the paper's nearest-neighbour map)"),
+      GISYM_INT("refine-candidates", detection.refine_candidates, 0, 1000,
+                 "best distinct candidates whose maps are refined and scored again (0: no refinement)"),
+      GISYM_INT("refine-first", detection.refinement.first, 2, 100000, "eigenfunctions of the refinement's first round"),
+      GISYM_INT("refine-step", detection.refinement.step, 1, 100000, "eigenfunctions added per refinement round"),
+      GISYM_INT("refine-checks", detection.refinement.checks, 0, 100000000,
+                 "kd-tree leaves visited per refinement query (0: exact nearest neighbours)"),
       GISYM_INT("max-symmetries", detection.max_symmetries, 1, 1000, "most symmetries reported"),
       GISYM_INT("seed-dims", detection.seed_dims, 0, 16, "leading coordinates searched exhaustively for seeds (0: off)"),
       GISYM_INT("seed-count", detection.seed_count, 1, 1000, "best seeds refined"),

@@ -75,12 +75,21 @@ struct Scorer {
   }
 
   Candidate evaluate(const SignSequence& signs, const std::string& source) const {
+    return evaluate_map(signs, source, full_map(signs).first);
+  }
+
+  // The scores of the map `map` (the images of the queries) read as the sequence `signs`.
+  Candidate evaluate_map(const SignSequence& signs, const std::string& source, const Eigen::VectorXi& map) const {
     Candidate c;
     c.signs = signs;
     c.source = source;
-    const auto& [map, d2] = full_map(signs);
+    c.query_map = map;
+    const RowMatrix signed_rows = signed_queries(s, queries, signs);
     c.energy = 0;
-    for (size_t r = 0; r < queries.size(); ++r) c.energy += w[queries[r]] * d2[static_cast<Eigen::Index>(r)];
+    for (size_t r = 0; r < queries.size(); ++r) {
+      const Eigen::Index k = static_cast<Eigen::Index>(r);
+      c.energy += w[queries[r]] * (signed_rows.row(k) - s.row(map[k])).squaredNorm();
+    }
     c.identity = identity_energy(s, w, queries, signs);
     c.score = c.identity > 0 ? c.energy / c.identity : 1.0;
     const Eigen::VectorXd corr = correlations(map, queries);
@@ -136,12 +145,12 @@ struct Scorer {
     return sum / static_cast<double>(K);
   }
 
-  // Whether two sequences induce nearly the same map: their images differ, in signature space,
-  // by less than a fifth of how far either map moves the points (sequences that differ only in
+  // Whether two candidates' maps nearly agree: their images differ, in signature space, by less
+  // than a fifth of how far either map moves the points (sequences that differ only in
   // unreliable, small coordinates give the same symmetry twice).
-  bool same_map(const SignSequence& a, const SignSequence& b) const {
-    const Eigen::VectorXi& ta = full_map(a).first;
-    const Eigen::VectorXi& tb = full_map(b).first;
+  bool same_map(const Candidate& a, const Candidate& b) const {
+    const Eigen::VectorXi& ta = a.query_map;
+    const Eigen::VectorXi& tb = b.query_map;
     double between = 0, moved_a = 0, moved_b = 0;
     for (size_t r = 0; r < queries.size(); ++r) {
       const int q = queries[r];
@@ -151,6 +160,34 @@ struct Scorer {
       moved_b += w[q] * (s.row(tb[k]) - s.row(q)).squaredNorm();
     }
     return between < 0.2 * std::min(moved_a, moved_b);
+  }
+
+  // The candidate's map refined in the eigenbasis, its signs read back from the refined map.
+  Candidate refined(const Candidate& c, const MapRefinementOptions& options) const {
+    RefinedMap r = refine_map_on(basis, w, queries, c.query_map, options);
+    const Eigen::VectorXd corr = correlations(r.image, queries);
+    SignSequence signs(c.signs.size());
+    for (size_t i = 0; i < signs.size(); ++i) signs[i] = corr[static_cast<Eigen::Index>(i)] < 0 ? -1 : 1;
+    Candidate out = evaluate_map(signs, c.source + "+zoomout", r.image);
+    out.score = functional_score(r.C, r.image);
+    out.functional_map = std::move(r.C);
+    return out;
+  }
+
+  // The paper's normalised score with the sign flips generalised to the functional map C:
+  // sum_q w_q |Phi(q) C - Phi(T q)|^2 / sum_q w_q |Phi(q) C - Phi(q)|^2, each coordinate weighted by
+  // 1 / lambda as in the signature. 0 for an exact symmetry, about 1 for a map no better than the
+  // identity; unlike E(S), it does not penalise eigenfunctions that T mixes rather than negates.
+  double functional_score(const Eigen::MatrixXd& C, const Eigen::VectorXi& map) const {
+    const Eigen::ArrayXd inv = basis_evals.array().inverse();
+    double num = 0, den = 0;
+    for (size_t r = 0; r < queries.size(); ++r) {
+      const int q = queries[r];
+      const Eigen::RowVectorXd moved = basis.row(q) * C;
+      num += w[q] * ((moved - basis.row(map[static_cast<Eigen::Index>(r)])).array().square() * inv.transpose()).sum();
+      den += w[q] * ((moved - basis.row(q)).array().square() * inv.transpose()).sum();
+    }
+    return den > 0 ? num / den : 1.0;
   }
 
   // Alternates "map from the signs" and "signs from the map" (on the coarse queries) until the
@@ -265,44 +302,67 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
                                             options.seed_count, options.rank_by_score, eps))
       add_refined(signs, "exhaustive");
 
+  const bool refining = options.refine_candidates > 0 && eigenbasis.cols() > 0;
   auto eligible = [&](const Candidate& c) {
     return c.score <= options.max_score && c.coordinate_score <= options.max_coordinate_score &&
-           c.fixed <= options.max_fixed_share;
+           c.fixed <= options.max_fixed_share && (!refining || c.functional_map.size() > 0);
   };
   // Eligible candidates first.
   auto better = [&](const Candidate& a, const Candidate& b) {
     if (eligible(a) != eligible(b)) return eligible(a);
     return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
   };
-  auto select = [&]() {
-    std::vector<Candidate> ranked;
-    for (auto& [signs, c] : pool) ranked.push_back(c);
-    std::stable_sort(ranked.begin(), ranked.end(), better);
-    return ranked;
+  auto ranked = [&](std::vector<Candidate> list) {
+    std::stable_sort(list.begin(), list.end(), better);
+    return list;
   };
+  // The first `count` candidates of `list` (ranked) whose maps differ from every earlier one's,
+  // eligible ones only if `only_eligible`.
+  auto distinct = [&](const std::vector<Candidate>& list, int count, bool only_eligible) {
+    std::vector<int> picked;
+    for (size_t k = 0; k < list.size() && static_cast<int>(picked.size()) < count; ++k) {
+      if (only_eligible && !eligible(list[k])) continue;
+      bool repeat = false;
+      for (const int p : picked) repeat = repeat || scorer.same_map(list[static_cast<size_t>(p)], list[k]);
+      if (!repeat) picked.push_back(static_cast<int>(k));
+    }
+    return picked;
+  };
+  auto pool_list = [&]() {
+    std::vector<Candidate> list;
+    for (auto& [signs, c] : pool) list.push_back(c);
+    return ranked(list);
+  };
+
+  // Refined candidates: the best distinct ones of the pool, with their maps refined.
+  std::vector<Candidate> refined;
+  auto refine = [&](const Candidate& c) { refined.push_back(scorer.refined(c, options.refinement)); };
+  if (refining) {
+    const std::vector<Candidate> list = pool_list();
+    for (const int k : distinct(list, options.refine_candidates, false)) refine(list[static_cast<size_t>(k)]);
+  }
+  auto current = [&]() { return refining ? ranked(refined) : pool_list(); };
 
   // Compositions of good symmetries are symmetries too (the paper's Female: left-right,
   // front-back and their composition).
-  std::vector<Candidate> ranked = select();
-  auto distinct_good = [&](const std::vector<Candidate>& list, std::vector<int>& picked) {
-    picked.clear();
-    for (size_t k = 0; k < list.size() && static_cast<int>(picked.size()) < options.max_symmetries; ++k) {
-      if (!eligible(list[k])) continue;
-      bool repeat = false;
-      for (const int p : picked) repeat = repeat || scorer.same_map(list[static_cast<size_t>(p)].signs, list[k].signs);
-      if (!repeat) picked.push_back(static_cast<int>(k));
-    }
-  };
-  std::vector<int> picked;
-  distinct_good(ranked, picked);
-  std::vector<SignSequence> good;
-  for (const int p : picked) good.push_back(ranked[static_cast<size_t>(p)].signs);
-  for (size_t a = 0; a < good.size(); ++a)
-    for (size_t b = a + 1; b < good.size(); ++b) add_refined(compose(good[a], good[b]), "composition");
+  {
+    const std::vector<Candidate> list = current();
+    std::vector<SignSequence> good;
+    for (const int p : distinct(list, options.max_symmetries, true)) good.push_back(list[static_cast<size_t>(p)].signs);
+    for (size_t a = 0; a < good.size(); ++a)
+      for (size_t b = a + 1; b < good.size(); ++b) {
+        const SignSequence signs = compose(good[a], good[b]);
+        if (is_identity(signs)) continue;
+        if (!refining) add_refined(signs, "composition");
+        else refine(scorer.evaluate(signs, "composition"));
+      }
+  }
 
-  result.candidates = select();
-  distinct_good(result.candidates, result.symmetries);
+  result.candidates = current();
+  result.symmetries = distinct(result.candidates, options.max_symmetries, true);
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
+  if (refining)  // the unrefined pool too, for the report
+    for (const Candidate& c : pool_list()) result.candidates.push_back(c);
   return result;
 }
 

@@ -49,6 +49,9 @@ struct DetectOptions {
   // On a mesh of several connected components, use the largest (by area) and map the other
   // vertices to themselves; without it such a mesh is refused.
   bool largest_component = false;
+  // The maps are refined in the first this many eigenfunctions (the constant one included;
+  // computed along with the signature's); 0 or 1: no refinement, the paper's nearest-neighbour maps.
+  int refine_basis = 60;
   DetectionOptions detection;
 };
 

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "gisym/map_refinement.h"
 #include "gisym/negative_eigenfunctions.h"
 #include "gisym/sign_sequence.h"
 
@@ -42,6 +43,13 @@ struct DetectionOptions {
   bool exhaustive = false;
   // Vertices in the exhaustive search's subsample.
   int exhaustive_samples = 400;
+  // The best this many distinct candidates have their maps refined in the eigenbasis (ZoomOut
+  // rounds on the query vertices) and are scored again on the refined maps; only refined
+  // candidates are then reported. 0, or no eigenbasis: the paper's nearest-neighbour maps.
+  int refine_candidates = 8;
+  // The rounds of that refinement (its `samples` field is not used here: the rounds run on the
+  // queries).
+  MapRefinementOptions refinement;
 };
 
 // One candidate sign sequence and how it scored.
@@ -58,6 +66,8 @@ struct Candidate {
   double retention = 0;     // mean over the eigenbasis of the share of phi_k o T in phi_k's own
                             // eigenspace: 1 for an isometry (it commutes with the Laplacian)
   bool kept = false;        // reported as a symmetry
+  Eigen::VectorXi query_map;       // the images of the queries under the candidate's map
+  Eigen::MatrixXd functional_map;  // refined candidates: C (K x K) of their map; else empty
 };
 
 struct DetectionResult {
@@ -70,10 +80,13 @@ struct DetectionResult {
 
 // Runs sections 4.1 and 4.2 (negative eigenfunctions, coupling, groups), makes candidates from
 // the groups, their compositions, low-dimensional seeds and (optionally) the exhaustive search,
-// refines every candidate's signs against the map it induces, and ranks them by score.
+// refines every candidate's signs against the map it induces, and ranks them by score. The best
+// candidates' maps are then refined in the eigenbasis, their signs read back from the refined
+// maps, and scored again: a partial symmetry's map collapses towards the identity there (it
+// fixes much), a true symmetry's sharpens.
 // signature: #V x d; weights: per-vertex areas (sum 1); queries: the vertices the sums run over.
-// eigenbasis (#V x K, A-orthonormal) and eigenvalues (K): the computed non-constant eigenpairs,
-// repeated ones included, for the retention check; empty to skip it.
+// eigenbasis (#V x K, A-orthonormal) and eigenvalues (K): non-constant eigenpairs, ascending,
+// repeated ones included, for the map refinement and the retention check; empty to skip both.
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
                                   const std::vector<int>& queries, const DetectionOptions& options,
                                   const Eigen::MatrixXd& eigenbasis = {}, const Eigen::VectorXd& eigenvalues = {});

@@ -1,0 +1,47 @@
+// Stage 6b: refinement of a symmetry's point map in a growing spectral basis (ZoomOut-style:
+// Melzi et al. 2019), beyond the paper's nearest-neighbour map of section 4.3.
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+namespace gisym {
+
+struct MapRefinementOptions {
+  // The basis grows from this many eigenfunctions ...
+  int first = 10;
+  // ... by this many per round, up to every column of the basis.
+  int step = 2;
+  // The rounds run on this many (evenly strided) vertices; only the last one maps every vertex.
+  int samples = 2000;
+  // The map of every vertex is found among dozens of dimensions: approximately, visiting at most
+  // this many kd-tree leaves per query (0: exact, far slower on large meshes). The rounds on the
+  // samples are exact.
+  int checks = 128;
+};
+
+// A map refined on a set of vertices: image[r] is the image of vertex on[r] (one of `on`), and
+// C (K x K) the functional map: Phi o T ~ Phi C, Phi the basis.
+struct RefinedMap {
+  Eigen::VectorXi image;
+  Eigen::MatrixXd C;
+};
+
+// The ZoomOut rounds on the vertices `on`, from the images `image` (image[r] = T(on[r]), any
+// vertex). basis: #V x K eigenfunctions (ascending eigenvalues, A-orthonormal); A: vertex areas.
+// Each round with the first k functions: C = Phi_k^T A (Phi_k o T) over `on` (the pull-back of
+// functions by T), projected to the nearest orthogonal matrix (an isometry's is orthogonal); then
+// T(v) becomes the vertex u of `on` whose Phi_k(u) is nearest to Phi_k(v) C. The sign flips of the
+// paper are C's diagonal; C also carries what they cannot: the rotations T makes inside repeated
+// eigenspaces and the mixing of nearly repeated ones.
+RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const std::vector<int>& on,
+                         const Eigen::VectorXi& image, const MapRefinementOptions& options = {});
+
+// The point map of every vertex under the functional map C (K x K): T(v) = the vertex u whose
+// Phi(u) is nearest to Phi(v) C. checks: as in MapRefinementOptions.
+Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, int checks);
+
+// Both in one: refines the self-map `map` (#V; map[v] = T(v)) and returns the refined map (#V).
+Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const Eigen::VectorXi& map,
+                                    const MapRefinementOptions& options = {});
+
+}  // namespace gisym
