@@ -36,6 +36,8 @@ add_library(gisym SHARED
   src/detector.cpp
   src/options.cpp
   src/report.cpp
+  src/heat_geodesics.cpp
+  src/evaluation.cpp
 )
 add_library(gisym::gisym ALIAS gisym)
 target_include_directories(gisym PUBLIC

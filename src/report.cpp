@@ -159,6 +159,27 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
   return j.str();
 }
 
+std::string evaluation_json(const Evaluation& e) {
+  const auto summary = [](const ErrorSummary& s) {
+    std::string within;
+    for (size_t t = 0; t < s.within.size(); ++t)
+      within += (t ? ", " : "") + quote(num(error_thresholds()[t])) + ": " + num(s.within[t]);
+    return "{\"mean\": " + num(s.mean) + ", \"median\": " + num(s.median) + ", \"within\": {" + within + "}}";
+  };
+  std::ostringstream j;
+  j << "{\n  \"mesh\": {\"path\": " << quote(e.mesh_path) << ", \"vertices\": " << e.mesh.vertices
+    << ", \"area\": " << num(e.mesh.area) << ", \"components\": " << e.mesh.components << "},\n";
+  j << "  \"truth\": {\"path\": " << quote(e.truth_path) << ", \"truth_pairs\": " << e.truth_pairs << ", \"pairs\": " << e.pairs << ", \"targets\": " << e.targets
+    << "},\n";
+  j << "  \"maps\": [";
+  for (size_t m = 0; m < e.maps.size(); ++m)
+    j << (m ? ",\n    " : "\n    ") << "{\"file\": " << quote(e.map_paths[m]) << ", \"errors\": " << summary(e.maps[m]) << "}";
+  j << "\n  ],\n  \"identity\": " << summary(e.identity) << ",\n";
+  j << "  \"best\": " << quote(e.map_paths[static_cast<size_t>(e.best)]) << ",\n";
+  j << "  \"seconds\": " << num(e.seconds) << "\n}\n";
+  return j.str();
+}
+
 void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options) {
   namespace fs = std::filesystem;
   std::error_code ec;

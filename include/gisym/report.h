@@ -3,11 +3,15 @@
 #include <string>
 
 #include "gisym/detector.h"
+#include "gisym/evaluation.h"
 
 namespace gisym {
 
 // The report as JSON text (see README.md, "Output formats").
 std::string report_json(const DetectReport& report, const DetectOptions& options);
+
+// What `gisym eval --json` prints (see README.md, "gisym eval").
+std::string evaluation_json(const Evaluation& evaluation);
 
 // Writes report.json and symmetry-<k>.txt into `dir` (created if missing). Each file is written
 // to a temporary name and renamed, and stale symmetry-*.txt files from earlier runs are removed

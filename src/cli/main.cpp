@@ -1,4 +1,5 @@
 // gisym's command line: a thin layer over the library (see README.md for the formats and exit codes).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -8,12 +9,17 @@
 
 #include "gisym/detector.h"
 #include "gisym/error.h"
+#include "gisym/evaluation.h"
 #include "gisym/options.h"
 #include "gisym/report.h"
 
 namespace {
 
 constexpr int kExitOk = 0, kExitUsage = 2, kExitInput = 3, kExitComputation = 4;
+
+// Pairs `gisym eval` measures by default: one heat solve each, and a share's sampling error
+// at 2000 pairs is about 1%.
+constexpr int kDefaultMaxPairs = 2000;
 
 struct UsageError {
   std::string message;
@@ -22,10 +28,16 @@ struct UsageError {
 void print_help() {
   std::cout << "gisym " << GISYM_VERSION << ": global intrinsic symmetries of a surface mesh\n\n"
             << "usage: gisym detect MESH [-o DIR] [options]\n"
+            << "       gisym eval MESH MAP... --truth PAIRS [--max-pairs N] [--json]\n"
             << "       gisym --help | --version\n\n"
             << "detect: finds the intrinsic symmetries of MESH (OFF, PLY, OBJ, STL) and writes, into DIR\n"
             << "(default: <mesh stem>.gisym/ in the current directory), symmetry-<k>.txt (k = 0 the best;\n"
-            << "line i = the image of vertex i) and report.json.\n\noptions (default in brackets):\n";
+            << "line i = the image of vertex i) and report.json.\n\n"
+            << "eval: geodesic error of each MAP (a symmetry-<k>.txt, or a directory: each of its maps) against\n"
+            << "the ground-truth pairs 'i j' of PAIRS, in units of sqrt(area): mean, median, shares of pairs\n"
+            << "within 0.025, 0.05, 0.10, 0.25, and the same for the identity map. --max-pairs N: at most N\n"
+            << "pairs, evenly strided (0: all) [" << kDefaultMaxPairs << "]; --json: print JSON instead.\n\n"
+            << "detect options (default in brackets):\n";
   const gisym::DetectOptions defaults;
   for (const auto& spec : gisym::detect_option_specs()) {
     std::string head = "  --" + spec.name + (spec.value_name.empty() ? "" : " " + spec.value_name);
@@ -96,6 +108,81 @@ int detect(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+// The maps of `gisym eval`: MAP itself, or the symmetry-<k>.txt files of the directory MAP by k.
+std::vector<std::string> map_files(const std::string& map) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(map)) return {map};
+  std::vector<std::pair<long, std::string>> found;
+  for (const auto& entry : fs::directory_iterator(map)) {
+    const std::string name = entry.path().filename().string();
+    const size_t digits = name.size() > 13 ? name.size() - 13 : 0;  // "symmetry-" + k + ".txt"
+    if (digits && name.rfind("symmetry-", 0) == 0 && name.compare(name.size() - 4, 4, ".txt") == 0 &&
+        name.find_first_not_of("0123456789", 9) == 9 + digits)
+      found.emplace_back(std::stol(name.substr(9, digits)), entry.path().string());
+  }
+  if (found.empty()) throw gisym::input_error(map, "directory holds no symmetry-<k>.txt");
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> files;
+  for (const auto& f : found) files.push_back(f.second);
+  return files;
+}
+
+int eval(const std::vector<std::string>& args) {
+  const char* usage = "usage: gisym eval MESH MAP... --truth PAIRS [--max-pairs N] [--json]";
+  std::vector<std::string> positional;
+  std::string truth;
+  bool json = false;
+  int max_pairs = kDefaultMaxPairs;
+  for (size_t k = 0; k < args.size(); ++k) {
+    if (args[k] == "--max-pairs") {
+      if (k + 1 >= args.size()) throw UsageError{"--max-pairs needs a count (0: all)"};
+      const std::string v = args[++k];
+      if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || v.size() > 9)
+        throw UsageError{"--max-pairs: expected a count (0: all), got '" + v + "'"};
+      max_pairs = std::stoi(v);
+    } else if (args[k] == "--truth") {
+      if (k + 1 >= args.size()) throw UsageError{"--truth needs a file of pairs"};
+      truth = args[++k];
+    } else if (args[k] == "--json") {
+      json = true;
+    } else if (args[k].rfind("--", 0) == 0) {
+      throw UsageError{"eval: unknown option " + args[k] + " (" + usage + ")"};
+    } else {
+      positional.push_back(args[k]);
+    }
+  }
+  if (positional.size() < 2 || truth.empty()) throw UsageError{std::string("eval needs MESH, MAP and --truth (") + usage + ")"};
+  std::vector<std::string> maps;
+  for (size_t k = 1; k < positional.size(); ++k)
+    for (const auto& file : map_files(positional[k])) maps.push_back(file);
+  const gisym::Evaluation e = gisym::evaluate_maps(positional[0], maps, truth, max_pairs);
+  if (json) {
+    std::cout << gisym::evaluation_json(e);
+    return kExitOk;
+  }
+  std::printf("%s: %d vertices, %d component%s; %s: %d of %d pairs (%d distinct targets), %.1f s\n",
+              e.mesh_path.c_str(), e.mesh.vertices, e.mesh.components, e.mesh.components == 1 ? "" : "s",
+              e.truth_path.c_str(), e.pairs, e.truth_pairs, e.targets, e.seconds);
+  std::printf("pair error = geodesic distance(predicted image, true image) / sqrt(area)\n");
+  std::string head = "map";
+  size_t width = 8;
+  for (const auto& p : e.map_paths) width = std::max(width, p.size());
+  head.resize(width, ' ');
+  std::printf("%s     mean   median", head.c_str());
+  for (const double t : gisym::error_thresholds()) std::printf("  <=%-5g", t);
+  std::printf("\n");
+  const auto row = [&](std::string name, const gisym::ErrorSummary& s) {
+    name.resize(width, ' ');
+    std::printf("%s  %7.4f  %7.4f", name.c_str(), s.mean, s.median);
+    for (const double w : s.within) std::printf("  %6.1f%%", 100 * w);
+    std::printf("\n");
+  };
+  for (size_t m = 0; m < e.maps.size(); ++m) row(e.map_paths[m], e.maps[m]);
+  row("identity", e.identity);
+  if (e.maps.size() > 1) std::printf("best (lowest mean error): %s\n", e.map_paths[static_cast<size_t>(e.best)].c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -110,14 +197,14 @@ int main(int argc, char** argv) {
       std::cout << "gisym " << GISYM_VERSION << "\n";
       return kExitOk;
     }
-    if (args[0] == "detect") {
+    if (args[0] == "detect" || args[0] == "eval") {
       const std::vector<std::string> rest(args.begin() + 1, args.end());
       for (const auto& a : rest)
         if (a == "--help" || a == "-h") {
           print_help();
           return kExitOk;
         }
-      return detect(rest);
+      return args[0] == "detect" ? detect(rest) : eval(rest);
     }
     throw UsageError{"unknown command '" + args[0] + "' (see gisym --help)"};
   } catch (const UsageError& e) {

@@ -1,0 +1,60 @@
+// Evaluation (not part of detect): the geodesic error of vertex maps against ground-truth pairs.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "gisym/heat_geodesics.h"
+#include "gisym/validate_mesh.h"
+
+namespace gisym {
+
+// A map file as `gisym detect` writes it (symmetry-<k>.txt): lines starting with '#' are the
+// header, then exactly `num_vertices` lines, line i holding the 0-based image of vertex i.
+// Throws gisym::Error (Input) naming `path` when it is missing or unreadable, a line is not one
+// integer, the count differs or an index is out of range.
+Eigen::VectorXi read_vertex_map(const std::string& path, int num_vertices);
+
+// Ground-truth pairs: lines starting with '#' are comments, every other line is "i j" (0-based,
+// j the true image of i). Returns #P x 2. Throws gisym::Error (Input) naming `path` when it is
+// missing, malformed, holds no pair or an index is out of range.
+Eigen::MatrixXi read_vertex_pairs(const std::string& path, int num_vertices);
+
+// Error of each pair (i, j) of `pairs` (#P x 2) under each map (maps[m][i]: the predicted image
+// of i): the geodesic distance between maps[m][i] and j, divided by `scale` (sqrt of the total
+// area gives the normalised error). One heat solve per distinct j, shared by all maps; no
+// distance matrix is kept. Returns one #P vector per map; infinity where the prediction lies in
+// another component than j.
+std::vector<Eigen::VectorXd> pair_errors(HeatGeodesics& geodesics, const std::vector<Eigen::VectorXi>& maps,
+                                         const Eigen::MatrixXi& pairs, double scale);
+
+// The pair-error thresholds reported, in units of sqrt(area).
+const std::vector<double>& error_thresholds();
+
+// Mean, median and, per error_thresholds() entry, the share of errors at or below it.
+struct ErrorSummary {
+  double mean = 0, median = 0;
+  std::vector<double> within;
+};
+ErrorSummary summarize_errors(const Eigen::VectorXd& errors);
+
+// What `gisym eval` measured.
+struct Evaluation {
+  std::string mesh_path, truth_path;
+  MeshInfo mesh;
+  int truth_pairs = 0;                        // pairs in the truth file
+  int pairs = 0, targets = 0;                 // pairs evaluated, distinct j among them
+  std::vector<std::string> map_paths;
+  std::vector<ErrorSummary> maps;             // per map_paths entry
+  ErrorSummary identity;                      // the identity map: the floor any map must beat
+  int best = 0;                               // index of the map with the lowest mean (then median) error
+  double seconds = 0;                         // geodesics and errors, reading excluded
+};
+
+// Reads the mesh (read_mesh, validate_mesh; several components allowed), the pairs and every map,
+// then measures them on at most `max_pairs` pairs (an evenly strided sample of the file's pairs;
+// 0: all). The time grows with the distinct j: one heat solve each. Throws gisym::Error.
+Evaluation evaluate_maps(const std::string& mesh_path, const std::vector<std::string>& map_paths,
+                         const std::string& truth_path, int max_pairs);
+
+}  // namespace gisym

@@ -1,0 +1,36 @@
+// Geodesic distances by the heat method, for evaluating maps (not used by detect).
+#pragma once
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+namespace gisym {
+
+// Geodesic distances on a triangle mesh by the heat method (Crane, Weischedel & Wardetzky 2013):
+// CGAL's Heat_method_3 on an intrinsic Delaunay triangulation of each connected component, which
+// keeps the cotangent weights of obtuse and sliver triangles positive. V (#V x 3) and F (#F x 3,
+// validated: no degenerate faces, see validate_mesh) in any units. Each component is factored
+// once, on its first source. Singular (pinched) vertices and non-orientable components are cut
+// open by duplicating vertices, which lengthens paths across the cut.
+class HeatGeodesics {
+ public:
+  HeatGeodesics(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+  ~HeatGeodesics();
+  HeatGeodesics(const HeatGeodesics&) = delete;
+  HeatGeodesics& operator=(const HeatGeodesics&) = delete;
+
+  // Distance (units of V) from vertex `source` to every vertex of V; infinity for vertices of
+  // other components and for vertices no face uses. Throws gisym::Error (Computation, stage
+  // "heat method") when CGAL fails.
+  Eigen::VectorXd distances(int source);
+
+ private:
+  struct Component;
+  Eigen::MatrixXd V_;
+  Eigen::MatrixXi F_;
+  Eigen::VectorXi labels_;  // connected_components() labels
+  Eigen::VectorXi local_;   // index of each vertex within its component's mesh (once built)
+  std::vector<std::unique_ptr<Component>> components_;
+};
+
+}  // namespace gisym
