@@ -36,6 +36,7 @@ add_library(gisym SHARED
   src/detector.cpp
   src/options.cpp
   src/report.cpp
+  src/symmetry_colors.cpp
   src/heat_geodesics.cpp
   src/evaluation.cpp
 )

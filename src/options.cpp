@@ -81,6 +81,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_INT("distortion-sources", distortion_sources, 0, 100000,
                  "source vertices of the reported geodesic distortion (0: not measured)"),
       GISYM_INT("distortion-targets", distortion_targets, 1, 10000000, "target vertices of the reported geodesic distortion"),
+      GISYM_FLAG("colored", colored,
+                 "also write symmetry-<k>.ply, the mesh coloured so that each vertex and its image share a colour"),
       GISYM_FLAG("largest-component", largest_component,
                  "process the largest connected component; other vertices map to themselves"),
       GISYM_REAL("negative-threshold", detection.negative_threshold, 0, 10,

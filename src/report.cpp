@@ -9,6 +9,7 @@
 
 #include "gisym/error.h"
 #include "gisym/options.h"
+#include "gisym/symmetry_colors.h"
 
 namespace gisym {
 namespace {
@@ -73,7 +74,24 @@ void write_all(const std::vector<std::pair<std::filesystem::path, std::string>>&
   }
 }
 
-std::string symmetry_file_name(size_t k) { return "symmetry-" + std::to_string(k) + ".txt"; }
+std::string symmetry_file_name(size_t k, const char* extension = ".txt") {
+  return "symmetry-" + std::to_string(k) + extension;
+}
+
+// An ASCII PLY of V, F with per-vertex colours, which MeshLab, Blender and trimesh read.
+std::string colored_ply(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                        const Eigen::Matrix<unsigned char, Eigen::Dynamic, 3>& colors, const std::string& comment) {
+  std::ostringstream ply;
+  ply << "ply\nformat ascii 1.0\ncomment " << comment << "\nelement vertex " << V.rows()
+      << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
+      << "property uchar blue\nelement face " << F.rows() << "\nproperty list uchar int vertex_indices\nend_header\n"
+      << std::setprecision(17);
+  for (Eigen::Index v = 0; v < V.rows(); ++v)
+    ply << V(v, 0) << ' ' << V(v, 1) << ' ' << V(v, 2) << ' ' << int(colors(v, 0)) << ' ' << int(colors(v, 1)) << ' '
+        << int(colors(v, 2)) << '\n';
+  for (Eigen::Index f = 0; f < F.rows(); ++f) ply << "3 " << F(f, 0) << ' ' << F(f, 1) << ' ' << F(f, 2) << '\n';
+  return ply.str();
+}
 
 }  // namespace
 
@@ -180,8 +198,11 @@ std::string evaluation_json(const Evaluation& e) {
   return j.str();
 }
 
-void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options) {
+void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options,
+                   const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   namespace fs = std::filesystem;
+  if (options.colored && V.rows() != report.mesh.vertices)
+    throw computation_error("write", "the coloured PLY needs the mesh's " + std::to_string(report.mesh.vertices) + " vertices");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw computation_error("write", "cannot create output directory " + dir);
@@ -195,14 +216,21 @@ void write_outputs(const std::string& dir, const DetectReport& report, const Det
          << "\n# line i (after this header) holds the 0-based index of the image of vertex i\n";
     for (Eigen::Index i = 0; i < s.map.size(); ++i) text << s.map[i] << '\n';
     files.emplace_back(fs::path(dir) / symmetry_file_name(k), text.str());
+    if (options.colored)
+      files.emplace_back(fs::path(dir) / symmetry_file_name(k, ".ply"),
+                         colored_ply(V, F, symmetry_colors(V, F, s.map),
+                                     "gisym symmetry " + std::to_string(k) + ": a vertex and its image share a colour"));
   }
   files.emplace_back(fs::path(dir) / "report.json", report_json(report, options));
   write_all(files);
-  // Maps left by an earlier run that found more symmetries would now mislead.
+  // Maps left by an earlier run that found more symmetries, or pictures of other maps, would mislead.
+  if (!options.colored)
+    for (size_t k = 0; k < report.symmetries.size(); ++k) fs::remove(fs::path(dir) / symmetry_file_name(k, ".ply"), ec);
   for (size_t k = report.symmetries.size();; ++k) {
     const fs::path stale = fs::path(dir) / symmetry_file_name(k);
     if (!fs::exists(stale)) break;
     fs::remove(stale, ec);
+    fs::remove(fs::path(dir) / symmetry_file_name(k, ".ply"), ec);
   }
 }
 

@@ -49,6 +49,8 @@ struct DetectOptions {
   // On a mesh of several connected components, use the largest (by area) and map the other
   // vertices to themselves; without it such a mesh is refused.
   bool largest_component = false;
+  // Also write symmetry-<k>.ply: the mesh with per-vertex colours that v and its image share.
+  bool colored = false;
   DetectionOptions detection;
 };
 

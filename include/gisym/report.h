@@ -1,5 +1,6 @@
 // Stage 8: the outputs of `gisym detect`: report.json and one symmetry-<k>.txt per symmetry.
 #pragma once
+#include <Eigen/Core>
 #include <string>
 
 #include "gisym/detector.h"
@@ -17,6 +18,9 @@ std::string evaluation_json(const Evaluation& evaluation);
 // to a temporary name and renamed, and stale symmetry-*.txt files from earlier runs are removed
 // only after the new files are in place, so a failed run never leaves a half-written file.
 // Throws gisym::Error (Computation, stage "write") on I/O failure.
-void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options);
+// With options.colored, also symmetry-<k>.ply (ASCII PLY: V, F and the symmetry_colors() of
+// each map), which needs the mesh as read: V (#V x 3) and F.
+void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options,
+                   const Eigen::MatrixXd& V = {}, const Eigen::MatrixXi& F = {});
 
 }  // namespace gisym

@@ -11,6 +11,7 @@
 #include "gisym/error.h"
 #include "gisym/evaluation.h"
 #include "gisym/options.h"
+#include "gisym/read_mesh.h"
 #include "gisym/report.h"
 
 namespace {
@@ -94,7 +95,10 @@ int detect(const std::vector<std::string>& args) {
   gisym::Detector detector(options);
   if (!quiet) detector.set_progress([](const std::string& m) { std::cerr << "gisym: " << m << std::endl; });
   const gisym::DetectReport report = detector.run(mesh);
-  gisym::write_outputs(out_dir, report, options);
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  if (options.colored) gisym::read_mesh(mesh, V, F);  // the PLY shows the mesh as read
+  gisym::write_outputs(out_dir, report, options, V, F);
   if (!quiet) {
     std::cout << mesh << ": " << report.used_vertices << " vertices, d = " << report.signature.size() << ", "
               << report.symmetries.size() << " symmetr" << (report.symmetries.size() == 1 ? "y" : "ies") << " found\n";
