@@ -250,7 +250,8 @@ def test_colored_ply_and_show(gisym_bin, bent, tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20000
     png2 = tmp_path / "show2.png"
     show = subprocess.run([sys.executable, REPO / "scripts" / "show", d / "bent.off", out / "symmetry-0.txt",
-                           "-o", png2], capture_output=True, text=True, env=child_env(), timeout=300)
+                           "-o", png2, "--truth", d / "bent.sym.txt"], capture_output=True, text=True,
+                          env=child_env(), timeout=300)
     assert show.returncode == 0 and png2.stat().st_size > 20000, show.stderr
 
     # Without --colored the pictures of an earlier run go (they would show other maps).
