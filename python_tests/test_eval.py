@@ -8,8 +8,9 @@
 * bad input: one-line errors, exit 3; usage errors, exit 2;
 * --colored PLYs open in trimesh with per-vertex colours shared by v and T(v); scripts/show
   writes a PNG;
-* on a real mesh (skipped without ../shared/data): the ground truth as a map has zero error and
-  the identity floor matches geodesic.py.
+* on real meshes (skipped without ../shared/data): the ground truth as a map has zero error, the
+  identity floor matches geodesic.py on FAUST, and stays just below the edge-path distance on a
+  TOSCA cat full of obtuse triangles (where geodesic.py's plain cotangent heat method does not).
 """
 
 import json
@@ -27,8 +28,9 @@ from gisym_io import REPO, child_env, run_gisym
 from meshfiles import read_mesh, read_sym, write_off, write_sym
 
 PREFIX = "gisym: error: "
-# Agreement of CGAL's heat method with great circles / geodesic.py, relative, on band means.
-BAND_TOL = 0.04
+# Agreement of CGAL's heat method with great circles / geodesic.py, relative, on band means
+# (measured: within 1.3% on the sphere, 0.4% on the bent body, 0.01% on FAUST).
+BAND_TOL = 0.02
 
 
 def write_map(path, T, header="# test map\n"):
@@ -281,3 +283,28 @@ def test_real_mesh(gisym_bin, data_dir, tmp_path):
     targets, inverse = np.unique(sample[:, 1], return_inverse=True)
     ref = H.distances(targets)[inverse.ravel(), sample[:, 0]] / np.sqrt(total_area(V, F))
     assert abs(out["identity"]["mean"] - ref.mean()) < BAND_TOL * ref.mean(), (out["identity"]["mean"], ref.mean())
+
+
+def test_real_mesh_with_bad_triangles(gisym_bin, data_dir, tmp_path):
+    """TOSCA's 5k cat has many obtuse triangles (15% of its cotangent weights are negative): the
+    plain-cotangent heat method of geodesic.py falls far below the edge-path distance there, the
+    intrinsic Delaunay one of gisym eval stays just below it, as true geodesics do."""
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import dijkstra
+
+    mesh = data_dir / "tosca_bcicp_5k_iso" / "cat1.off"
+    truth = data_dir / "tosca_bcicp_5k_iso" / "cat1.sym.txt"
+    if not (mesh.is_file() and truth.is_file()):
+        pytest.skip("tosca_bcicp_5k_iso/cat1 not in %s" % data_dir)
+    V, F = read_mesh(mesh)
+    pairs = read_sym(truth)
+    write_map(tmp_path / "identity.txt", np.arange(len(V)))
+    out = eval_json(gisym_bin, mesh, [tmp_path / "identity.txt"], truth, "--max-pairs", "400")
+    sample = pairs[(np.arange(400) * len(pairs)) // 400]
+    E = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    G = sp.coo_matrix((np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1), (E[:, 0], E[:, 1])), shape=(len(V),) * 2)
+    G = G.tocsr().maximum(G.tocsr().T)
+    targets, inverse = np.unique(sample[:, 1], return_inverse=True)
+    edge_path = dijkstra(G, indices=targets)[inverse.ravel(), sample[:, 0]].mean() / np.sqrt(total_area(V, F))
+    ratio = out["identity"]["mean"] / edge_path
+    assert 0.8 < ratio < 1.0, (out["identity"]["mean"], edge_path)
