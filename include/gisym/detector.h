@@ -52,6 +52,8 @@ struct DetectOptions {
   // The maps are refined in the first this many eigenfunctions (the constant one included;
   // computed along with the signature's); 0 or 1: no refinement, the paper's nearest-neighbour maps.
   int refine_basis = 60;
+  // Also write symmetry-<k>.ply: the mesh with per-vertex colours that v and its image share.
+  bool colored = false;
   DetectionOptions detection;
 };
 

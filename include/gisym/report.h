@@ -1,18 +1,26 @@
 // Stage 8: the outputs of `gisym detect`: report.json and one symmetry-<k>.txt per symmetry.
 #pragma once
+#include <Eigen/Core>
 #include <string>
 
 #include "gisym/detector.h"
+#include "gisym/evaluation.h"
 
 namespace gisym {
 
 // The report as JSON text (see README.md, "Output formats").
 std::string report_json(const DetectReport& report, const DetectOptions& options);
 
+// What `gisym eval --json` prints (see README.md, "gisym eval").
+std::string evaluation_json(const Evaluation& evaluation);
+
 // Writes report.json and symmetry-<k>.txt into `dir` (created if missing). Each file is written
 // to a temporary name and renamed, and stale symmetry-*.txt files from earlier runs are removed
 // only after the new files are in place, so a failed run never leaves a half-written file.
 // Throws gisym::Error (Computation, stage "write") on I/O failure.
-void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options);
+// With options.colored, also symmetry-<k>.ply (ASCII PLY: V, F and the symmetry_colors() of
+// each map), which needs the mesh as read: V (#V x 3) and F.
+void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options,
+                   const Eigen::MatrixXd& V = {}, const Eigen::MatrixXi& F = {});
 
 }  // namespace gisym
