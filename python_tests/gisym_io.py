@@ -148,9 +148,13 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
         assert abs(float(h["score"]) - s["score"]) <= 1e-6 * max(1.0, abs(s["score"]))
         assert len(m) == n_vertices, "%s: %d map lines for %d vertices" % (p.name, len(m), n_vertices)
         assert m.min() >= 0 and m.max() < n_vertices, "%s: index out of range" % p.name
-    scores = [s["score"] for s in syms]
-    assert scores == sorted(scores) or rep["options"].get("rank", "score") != "score", \
-        "symmetries not ranked by score"
+    if syms and all(s["refined"] for s in syms):  # refined maps: the highest retention first
+        retention = [s["retention"] for s in syms]
+        assert retention == sorted(retention, reverse=True), "symmetries not ranked by retention"
+    else:
+        scores = [s["score"] for s in syms]
+        assert scores == sorted(scores) or rep["options"].get("rank", "score") != "score", \
+            "symmetries not ranked by score"
     return out
 
 

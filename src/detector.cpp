@@ -109,11 +109,13 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   // 5. Detection.
   progress("detection: d = " + std::to_string(s.cols()));
   const std::vector<int> queries = sample_vertices(n, o.samples);
-  // The refinement basis: the first refine_basis eigenpairs, the constant one left out (every
-  // map keeps it).
-  const Eigen::Index basis_size = o.refine_basis > 1 ? std::min<Eigen::Index>(o.refine_basis, evecs.cols()) - 1 : 0;
-  const Eigen::MatrixXd basis = evecs.middleCols(1, basis_size);
-  report.detection = detect_symmetries(s, A, queries, o.detection, basis, report.eigenvalues.segment(1, basis_size));
+  // The refinement basis: the first refine_basis eigenpairs, the null ones (constant per part)
+  // left out: every map keeps them.
+  report.null_eigenvalues = null_eigenvalues(report.eigenvalues);
+  const Eigen::Index null = report.null_eigenvalues;
+  const Eigen::Index basis_size = std::max<Eigen::Index>(std::min<Eigen::Index>(o.refine_basis, evecs.cols()) - null, 0);
+  const Eigen::MatrixXd basis = evecs.middleCols(null, basis_size);
+  report.detection = detect_symmetries(s, A, queries, o.detection, basis, report.eigenvalues.segment(null, basis_size));
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.
@@ -126,6 +128,8 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     sym.energy = c.energy;
     sym.score = c.score;
     sym.consistency = c.consistency;
+    sym.retention = c.retention;
+    sym.refined = c.functional_map.size() > 0;
     const Eigen::VectorXi local = c.functional_map.size() > 0
                                       ? map_from_functional_map(basis, c.functional_map, o.detection.refinement.checks)
                                       : symmetry_correspondence(s, c.signs);

@@ -25,20 +25,37 @@ Eigen::MatrixXd functional_map(const Eigen::MatrixXd& basis, const Eigen::Vector
   return svd.matrixU() * svd.matrixV().transpose();
 }
 
-// For each vertex of `from`, the vertex of `to` whose first k basis values are nearest to its
-// own times C.
-Eigen::VectorXi pointwise_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& from,
-                              const std::vector<int>& to, int k, int checks) {
-  RowMatrix targets(static_cast<Eigen::Index>(to.size()), k), queries(static_cast<Eigen::Index>(from.size()), k);
-  for (size_t r = 0; r < to.size(); ++r) targets.row(static_cast<Eigen::Index>(r)) = basis.row(to[r]).head(k);
-  for (size_t r = 0; r < from.size(); ++r)
-    queries.row(static_cast<Eigen::Index>(r)) = basis.row(from[r]).head(k) * C;
-  const NearestNeighbors tree(targets, checks);
-  Eigen::VectorXi nearest;
-  Eigen::VectorXd d2;
-  tree.nearest(queries, nearest, d2);
-  for (Eigen::Index r = 0; r < nearest.size(); ++r) nearest[r] = to[static_cast<size_t>(nearest[r])];
-  return nearest;
+// Rows of the first k basis functions at `vertices`, times C when given.
+RowMatrix basis_rows(const Eigen::MatrixXd& basis, const std::vector<int>& vertices, int k,
+                     const Eigen::MatrixXd* C = nullptr) {
+  RowMatrix rows(static_cast<Eigen::Index>(vertices.size()), k);
+  for (size_t r = 0; r < vertices.size(); ++r) {
+    if (C) rows.row(static_cast<Eigen::Index>(r)) = basis.row(vertices[r]).head(k) * *C;
+    else rows.row(static_cast<Eigen::Index>(r)) = basis.row(vertices[r]).head(k);
+  }
+  return rows;
+}
+
+// map_among with the first k basis functions: all pairs at once (|a|^2 - 2 a.b + |b|^2 as one
+// matrix product per block of rows), faster than a kd-tree among a few thousand points in dozens
+// of dimensions.
+Eigen::VectorXi sample_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on, int k) {
+  const RowMatrix targets = basis_rows(basis, on, k), queries = basis_rows(basis, on, k, &C);
+  const Eigen::VectorXd target_norms = targets.rowwise().squaredNorm();
+  const Eigen::Index m = targets.rows(), block = 256;
+  Eigen::VectorXi image(m);
+  for (Eigen::Index start = 0; start < m; start += block) {
+    const Eigen::Index rows = std::min(block, m - start);
+    // Squared distances up to each query's own |a|^2, which does not change its nearest point.
+    Eigen::MatrixXd dot(m, rows);  // column r: the targets' products with query start + r
+    dot.noalias() = targets * queries.middleRows(start, rows).transpose();
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      Eigen::Index best = 0;
+      (target_norms - 2.0 * dot.col(r)).minCoeff(&best);
+      image[start + r] = on[static_cast<size_t>(best)];
+    }
+  }
+  return image;
 }
 
 std::vector<int> every_vertex(int n) {
@@ -56,13 +73,22 @@ RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A,
   for (int k = std::min(std::max(options.first, 1), K);; k = std::min(k + std::max(options.step, 1), K)) {
     refined.C = functional_map(basis, A, on, refined.image, k);
     if (k == K) return refined;
-    refined.image = pointwise_map(basis, refined.C, on, on, k, 0);
+    refined.image = sample_map(basis, refined.C, on, k);
   }
+}
+
+Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on) {
+  return sample_map(basis, C, on, static_cast<int>(C.cols()));
 }
 
 Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, int checks) {
   const std::vector<int> all = every_vertex(static_cast<int>(basis.rows()));
-  return pointwise_map(basis, C, all, all, static_cast<int>(basis.cols()), checks);
+  const int K = static_cast<int>(basis.cols());
+  const NearestNeighbors tree(basis_rows(basis, all, K), checks);
+  Eigen::VectorXi image;
+  Eigen::VectorXd d2;
+  tree.nearest(basis_rows(basis, all, K, &C), image, d2);
+  return image;
 }
 
 Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const Eigen::VectorXi& map,

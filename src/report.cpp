@@ -107,6 +107,10 @@ std::vector<std::string> notes(const DetectReport& r, const DetectOptions& optio
     out.push_back("the largest of " + std::to_string(r.mesh.components) + " components was processed; the " +
                   std::to_string(r.mesh.vertices - r.used_vertices - r.mesh.unreferenced_vertices) +
                   " vertices of the others map to themselves");
+  if (r.null_eigenvalues > 1)
+    out.push_back("the Laplacian has " + std::to_string(r.null_eigenvalues) +
+                  " zero eigenvalues: its kernel does not connect the mesh (a seam of edges longer than its radius; "
+                  "try --laplacian cotan); their eigenvectors were left out");
   if (static_cast<int>(r.signature.size()) < options.dims)
     out.push_back("only " + std::to_string(r.signature.size()) + " of the first " + std::to_string(r.eigenvalues.size()) +
                   " eigenvalues are non-repeated: the signature has d = " + std::to_string(r.signature.size()) +
@@ -165,7 +169,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     return "{\"id\": " + std::to_string(id) + ", \"file\": " + quote(symmetry_file_name(id)) +
            ", \"candidate\": " + std::to_string(s.candidate) + ", \"sign_sequence\": " + quote(to_string(s.signs)) +
            ", \"energy\": " + num(s.energy) + ", \"score\": " + num(s.score) + ", \"consistency\": " + num(s.consistency) +
-           ", \"distortion\": " + num(s.distortion) + ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) + "}";
+           ", \"retention\": " + num(s.retention) + ", \"refined\": " + boolean(s.refined) + ", \"distortion\": " + num(s.distortion) + ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) + "}";
   }) << ",\n";
   j << "  \"timings\": {";
   first = true;

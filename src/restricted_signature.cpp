@@ -4,6 +4,14 @@
 
 namespace gisym {
 
+int null_eigenvalues(const Eigen::VectorXd& evals) {
+  if (evals.size() == 0) return 0;
+  const double tiny = 1e-8 * evals.cwiseAbs().maxCoeff();
+  int null = 1;
+  while (null < evals.size() && std::abs(evals[null]) <= tiny) ++null;
+  return null;
+}
+
 std::vector<int> non_repeated_eigenvalues(const Eigen::VectorXd& evals, double relative_tolerance, int count,
                                           std::vector<int>* dropped) {
   std::vector<int> kept;
@@ -13,8 +21,9 @@ std::vector<int> non_repeated_eigenvalues(const Eigen::VectorXd& evals, double r
     return (evals[b] - evals[a]) <= relative_tolerance * std::abs(evals[b]);
   };
   // The last computed eigenvalue is never used: whether it repeats depends on the next one.
-  for (Eigen::Index k = 1; k + 1 < n && static_cast<int>(kept.size()) < count; ++k) {
-    const bool repeated = (k > 1 && close(k - 1, k)) || close(k, k + 1);
+  const Eigen::Index first = null_eigenvalues(evals);
+  for (Eigen::Index k = first; k + 1 < n && static_cast<int>(kept.size()) < count; ++k) {
+    const bool repeated = (k > first && close(k - 1, k)) || close(k, k + 1);
     if (repeated) {
       if (dropped) dropped->push_back(static_cast<int>(k));
     } else {

@@ -36,7 +36,8 @@ struct Scorer {
   const Eigen::MatrixXd& s;
   const Eigen::VectorXd& w;
   const std::vector<int>& queries;
-  std::vector<int> coarse;
+  std::vector<int> coarse_positions;  // positions in `queries` of ...
+  std::vector<int> coarse;            // ... a subsample of the queries
   NearestNeighbors tree;
   mutable std::map<SignSequence, std::pair<Eigen::VectorXi, Eigen::VectorXd>> cache;  // over `queries`
 
@@ -45,7 +46,8 @@ struct Scorer {
 
   Scorer(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count,
          const Eigen::MatrixXd& basis_, const Eigen::VectorXd& basis_evals_)
-      : s(s_), w(w_), queries(q_), coarse(subsample(q_, coarse_count)), tree(RowMatrix(s_)), basis(basis_),
+      : s(s_), w(w_), queries(q_), coarse_positions(sample_vertices(static_cast<int>(q_.size()), coarse_count)),
+        coarse(subsample(q_, coarse_count)), tree(RowMatrix(s_)), basis(basis_),
         basis_evals(basis_evals_) {}
 
   // The map the signs induce on `on` (its nearest neighbours) and the squared distances.
@@ -162,9 +164,13 @@ struct Scorer {
     return between < 0.2 * std::min(moved_a, moved_b);
   }
 
-  // The candidate's map refined in the eigenbasis, its signs read back from the refined map.
+  // The candidate's map refined in the eigenbasis (the rounds on the coarse queries, then every
+  // query mapped among the queries), its signs read back from the refined map.
   Candidate refined(const Candidate& c, const MapRefinementOptions& options) const {
-    RefinedMap r = refine_map_on(basis, w, queries, c.query_map, options);
+    Eigen::VectorXi start(static_cast<Eigen::Index>(coarse.size()));
+    for (size_t r = 0; r < coarse.size(); ++r) start[static_cast<Eigen::Index>(r)] = c.query_map[coarse_positions[r]];
+    RefinedMap r = refine_map_on(basis, w, coarse, start, options);
+    r.image = map_among(basis, r.C, queries);
     const Eigen::VectorXd corr = correlations(r.image, queries);
     SignSequence signs(c.signs.size());
     for (size_t i = 0; i < signs.size(); ++i) signs[i] = corr[static_cast<Eigen::Index>(i)] < 0 ? -1 : 1;
@@ -304,12 +310,21 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
 
   const bool refining = options.refine_candidates > 0 && eigenbasis.cols() > 0;
   auto eligible = [&](const Candidate& c) {
-    return c.score <= options.max_score && c.coordinate_score <= options.max_coordinate_score &&
-           c.fixed <= options.max_fixed_share && (!refining || c.functional_map.size() > 0);
+    if (c.score > options.max_score || c.fixed > options.max_fixed_share) return false;
+    if (!refining) return c.coordinate_score <= options.max_coordinate_score;
+    return c.functional_map.size() > 0 && c.retention >= options.min_retention;
   };
-  // Eligible candidates first.
+  // A candidate worth composing with others: a partial symmetry (one that fixes a region, say
+  // swaps the arms only) composed with another (the legs only) can give the global one.
+  auto composable = [&](const Candidate& c) { return c.score <= options.max_score && !is_identity(c.signs); };
+  // Eligible candidates first. Refined maps: the highest retention first (the closest to
+  // commuting with the Laplacian, as an isometry does); their scores are near 0 for every good
+  // one, too close to tell a symmetry of the whole shape from one of its smooth part only.
   auto better = [&](const Candidate& a, const Candidate& b) {
     if (eligible(a) != eligible(b)) return eligible(a);
+    const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
+    if (ra != rb) return ra;
+    if (ra && a.retention != b.retention) return a.retention > b.retention;
     return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
   };
   auto ranked = [&](std::vector<Candidate> list) {
@@ -317,11 +332,11 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     return list;
   };
   // The first `count` candidates of `list` (ranked) whose maps differ from every earlier one's,
-  // eligible ones only if `only_eligible`.
-  auto distinct = [&](const std::vector<Candidate>& list, int count, bool only_eligible) {
+  // and that pass `filter`.
+  auto distinct = [&](const std::vector<Candidate>& list, int count, auto filter) {
     std::vector<int> picked;
     for (size_t k = 0; k < list.size() && static_cast<int>(picked.size()) < count; ++k) {
-      if (only_eligible && !eligible(list[k])) continue;
+      if (!filter(list[k])) continue;
       bool repeat = false;
       for (const int p : picked) repeat = repeat || scorer.same_map(list[static_cast<size_t>(p)], list[k]);
       if (!repeat) picked.push_back(static_cast<int>(k));
@@ -339,16 +354,16 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   auto refine = [&](const Candidate& c) { refined.push_back(scorer.refined(c, options.refinement)); };
   if (refining) {
     const std::vector<Candidate> list = pool_list();
-    for (const int k : distinct(list, options.refine_candidates, false)) refine(list[static_cast<size_t>(k)]);
+    for (const int k : distinct(list, options.refine_candidates, [](const Candidate&) { return true; })) refine(list[static_cast<size_t>(k)]);
   }
   auto current = [&]() { return refining ? ranked(refined) : pool_list(); };
 
   // Compositions of good symmetries are symmetries too (the paper's Female: left-right,
-  // front-back and their composition).
+  // front-back and their composition), and those of partial ones may be.
   {
     const std::vector<Candidate> list = current();
     std::vector<SignSequence> good;
-    for (const int p : distinct(list, options.max_symmetries, true)) good.push_back(list[static_cast<size_t>(p)].signs);
+    for (const int p : distinct(list, options.max_symmetries, composable)) good.push_back(list[static_cast<size_t>(p)].signs);
     for (size_t a = 0; a < good.size(); ++a)
       for (size_t b = a + 1; b < good.size(); ++b) {
         const SignSequence signs = compose(good[a], good[b]);
@@ -359,7 +374,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   }
 
   result.candidates = current();
-  result.symmetries = distinct(result.candidates, options.max_symmetries, true);
+  result.symmetries = distinct(result.candidates, options.max_symmetries, eligible);
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
   if (refining)  // the unrefined pool too, for the report
     for (const Candidate& c : pool_list()) result.candidates.push_back(c);

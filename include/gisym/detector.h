@@ -62,6 +62,8 @@ struct Symmetry {
   int candidate = 0;          // index into DetectionResult::candidates
   SignSequence signs;
   double energy = 0, score = 0, consistency = 0;
+  double retention = 0;       // the candidate's (see Candidate)
+  bool refined = false;       // the map was refined in the eigenbasis (ranked by retention, not score)
   Eigen::VectorXi map;        // #V of the input: map[i] is the image of input vertex i
   double distortion = -1;     // mean |g(p,q) - g(T p, T q)| / sqrt(area) on sampled pairs; -1: not measured
   double fixed_share = 0;     // share of vertices with map[i] == i
@@ -77,6 +79,7 @@ struct DetectReport {
   bool used_largest_component = false;
   Eigen::VectorXd eigenvalues;      // of the area-1 mesh, ascending, the constant one first
   SpectrumInfo spectrum;
+  int null_eigenvalues = 1;         // leading eigenvalues that are zero: 1 unless the Laplacian is disconnected
   std::vector<int> repeated;        // eigenvalue indices dropped as repeated
   std::vector<int> signature;       // eigenvalue indices of the restricted signature's coordinates
   DetectionResult detection;

@@ -10,7 +10,7 @@ struct MapRefinementOptions {
   // The basis grows from this many eigenfunctions ...
   int first = 10;
   // ... by this many per round, up to every column of the basis.
-  int step = 2;
+  int step = 5;
   // The rounds run on this many (evenly strided) vertices; only the last one maps every vertex.
   int samples = 2000;
   // The map of every vertex is found among dozens of dimensions: approximately, visiting at most
@@ -35,6 +35,10 @@ struct RefinedMap {
 // eigenspaces and the mixing of nearly repeated ones.
 RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const std::vector<int>& on,
                          const Eigen::VectorXi& image, const MapRefinementOptions& options = {});
+
+// The map among the vertices `on` under the functional map C (k x k, k <= K): image[r] = the
+// vertex u of `on` whose first k basis values are nearest to those of on[r] times C.
+Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on);
 
 // The point map of every vertex under the functional map C (K x K): T(v) = the vertex u whose
 // Phi(u) is nearest to Phi(v) C. checks: as in MapRefinementOptions.

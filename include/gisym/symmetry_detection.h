@@ -18,9 +18,14 @@ struct DetectionOptions {
   double coupling_threshold = 0.25;
   // A candidate is a symmetry when its score E(S) / identity_energy(S) is at most this ...
   double max_score = 0.3;
-  // ... and its coordinate score (the median over its negated coordinates of how well the map
-  // negates each; robust to a few eigenfunctions that mix) is at most this.
+  // ... and, for the paper's nearest-neighbour maps (no refinement), its coordinate score (the
+  // median over its negated coordinates of how well the map negates each; robust to a few
+  // eigenfunctions that mix) is at most this ...
   double max_coordinate_score = 0.09;
+  // ... or, for refined maps (whose eigenfunctions may mix in repeated or nearly repeated
+  // eigenspaces, which the coordinate score would punish), its retention is at least this: an
+  // isometry commutes with the Laplacian, so it keeps each eigenfunction in its own eigenspace.
+  double min_retention = 0.75;
   // A candidate whose map fixes more than this share of the (query) vertices is a partial
   // symmetry, not a global one: an isometry other than the identity fixes no open region.
   double max_fixed_share = 0.15;
