@@ -375,6 +375,12 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
 
   result.candidates = current();
   result.symmetries = distinct(result.candidates, options.max_symmetries, eligible);
+  if (refining && !result.symmetries.empty()) {
+    const double best = result.candidates[static_cast<size_t>(result.symmetries.front())].retention;
+    result.symmetries.erase(std::remove_if(result.symmetries.begin(), result.symmetries.end(), [&](int k) {
+      return result.candidates[static_cast<size_t>(k)].retention < best - options.max_retention_gap;
+    }), result.symmetries.end());
+  }
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
   if (refining)  // the unrefined pool too, for the report
     for (const Candidate& c : pool_list()) result.candidates.push_back(c);
