@@ -131,7 +131,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     sym.retention = c.retention;
     sym.refined = c.functional_map.size() > 0;
     const Eigen::VectorXi local = c.functional_map.size() > 0
-                                      ? map_from_functional_map(basis, c.functional_map, o.detection.refinement.checks)
+                                      ? map_from_functional_map(basis, c.functional_map, o.detection.refinement.epsilon)
                                       : symmetry_correspondence(s, c.signs);
     sym.map = Eigen::VectorXi::LinSpaced(V_in.rows(), 0, static_cast<int>(V_in.rows()) - 1);
     for (Eigen::Index v = 0; v < local.size(); ++v) sym.map[to_input[v]] = to_input[local[v]];

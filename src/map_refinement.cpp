@@ -81,13 +81,13 @@ Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C
   return sample_map(basis, C, on, static_cast<int>(C.cols()));
 }
 
-Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, int checks) {
+Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, double epsilon) {
   const std::vector<int> all = every_vertex(static_cast<int>(basis.rows()));
   const int K = static_cast<int>(basis.cols());
-  const NearestNeighbors tree(basis_rows(basis, all, K), checks);
+  const NearestNeighbors tree(basis_rows(basis, all, K));
   Eigen::VectorXi image;
   Eigen::VectorXd d2;
-  tree.nearest(basis_rows(basis, all, K, &C), image, d2);
+  tree.nearest(basis_rows(basis, all, K, &C), image, d2, epsilon);
   return image;
 }
 
@@ -96,7 +96,7 @@ Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::V
   const std::vector<int> on = sample_vertices(static_cast<int>(basis.rows()), options.samples);
   Eigen::VectorXi image(static_cast<Eigen::Index>(on.size()));
   for (size_t r = 0; r < on.size(); ++r) image[static_cast<Eigen::Index>(r)] = map[on[r]];
-  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options).C, options.checks);
+  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options).C, options.epsilon);
 }
 
 }  // namespace gisym

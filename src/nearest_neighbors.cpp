@@ -4,30 +4,19 @@
 
 namespace gisym {
 
-namespace {
-flann::IndexParams index_params(int checks) {
-  if (checks > 0) return flann::KDTreeIndexParams(4);
-  return flann::KDTreeSingleIndexParams(12, /*reorder=*/false);
-}
-}  // namespace
-
 struct NearestNeighbors::Impl {
   RowMatrix points;
-  int checks;
   flann::Matrix<double> data;
   flann::Index<flann::L2<double>> index;
-  Impl(const RowMatrix& p, int c)
+  explicit Impl(const RowMatrix& p)
       : points(p),
-        checks(c),
         data(points.data(), static_cast<size_t>(points.rows()), static_cast<size_t>(points.cols())),
-        index(data, index_params(c)) {
-    flann::seed_random(1);  // the randomised trees' splits: the same on every run
+        index(data, flann::KDTreeSingleIndexParams(12, /*reorder=*/false)) {
     index.buildIndex();
   }
 };
 
-NearestNeighbors::NearestNeighbors(const RowMatrix& points, int checks)
-    : impl_(std::make_unique<Impl>(points, checks)) {}
+NearestNeighbors::NearestNeighbors(const RowMatrix& points) : impl_(std::make_unique<Impl>(points)) {}
 NearestNeighbors::~NearestNeighbors() = default;
 
 void NearestNeighbors::nearest(const RowMatrix& queries, Eigen::VectorXi& index,
@@ -42,8 +31,7 @@ void NearestNeighbors::nearest(const RowMatrix& queries, Eigen::VectorXi& index,
   flann::Matrix<double> q(const_cast<double*>(queries.data()), m, static_cast<size_t>(queries.cols()));
   flann::Matrix<size_t> idx_m(idx.data(), m, k);
   flann::Matrix<double> dist_m(dist.data(), m, k);
-  flann::SearchParams params(impl_->checks > 0 ? impl_->checks : flann::FLANN_CHECKS_UNLIMITED,
-                             static_cast<float>(epsilon), true);
+  flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, static_cast<float>(epsilon), true);
   impl_->index.knnSearch(q, idx_m, dist_m, k, params);
   for (size_t r = 0; r < m; ++r) {
     index[static_cast<Eigen::Index>(r)] = static_cast<int>(idx[r * k]);

@@ -13,10 +13,10 @@ struct MapRefinementOptions {
   int step = 5;
   // The rounds run on this many (evenly strided) vertices; only the last one maps every vertex.
   int samples = 2000;
-  // The map of every vertex is found among dozens of dimensions: approximately, visiting at most
-  // this many kd-tree leaves per query (0: exact, far slower on large meshes). The rounds on the
-  // samples are exact.
-  int checks = 128;
+  // The map of every vertex is found in dozens of dimensions, where exact kd-tree search is slow:
+  // each image may be up to (1 + this) times farther than the nearest (0: exact). The rounds on
+  // the samples are exact.
+  double epsilon = 0.5;
 };
 
 // A map refined on a set of vertices: image[r] is the image of vertex on[r] (one of `on`), and
@@ -41,8 +41,8 @@ RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A,
 Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on);
 
 // The point map of every vertex under the functional map C (K x K): T(v) = the vertex u whose
-// Phi(u) is nearest to Phi(v) C. checks: as in MapRefinementOptions.
-Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, int checks);
+// Phi(u) is nearest to Phi(v) C, up to (1 + epsilon) times farther.
+Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, double epsilon);
 
 // Both in one: refines the self-map `map` (#V; map[v] = T(v)) and returns the refined map (#V).
 Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const Eigen::VectorXi& map,

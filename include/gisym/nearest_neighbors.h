@@ -10,9 +10,7 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 class NearestNeighbors {
  public:
   // Builds an exact kd-tree over the rows of `points` (n x dim). The points are copied.
-  // checks > 0 builds four randomised kd-trees instead (from a fixed seed) and answers each query
-  // after visiting at most `checks` leaves: approximate, but far faster in dozens of dimensions.
-  explicit NearestNeighbors(const RowMatrix& points, int checks = 0);
+  explicit NearestNeighbors(const RowMatrix& points);
   ~NearestNeighbors();
   NearestNeighbors(const NearestNeighbors&) = delete;
   NearestNeighbors& operator=(const NearestNeighbors&) = delete;
