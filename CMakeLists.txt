@@ -22,6 +22,7 @@ find_package(Cholmod REQUIRED)           # SuiteSparse 5.12 ships no CMake confi
 # Shared, so that consumers of the installed package need only Eigen (the rest stays private).
 add_library(gisym SHARED
   src/read_mesh.cpp
+  src/mesh_file_checks.cpp
   src/validate_mesh.cpp
   src/edge_graph.cpp
   src/laplacian.cpp

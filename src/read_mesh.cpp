@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gisym/error.h"
+#include "mesh_file_checks.h"
 
 namespace gisym {
 namespace {
@@ -110,37 +111,6 @@ class SilenceOpenMesh {
   std::ostringstream sink_;
 };
 
-// OpenMesh's OFF reader loops forever on a header without counts and allocates whatever the
-// counts say: check an ASCII OFF header against the file before handing it over.
-void check_off_header(const std::string& path, std::uintmax_t file_size) {
-  std::ifstream in(path, std::ios::binary);
-  std::string keyword;
-  in >> keyword;
-  if (keyword.find("OFF") == std::string::npos) throw input_error(path, "not an OFF file (no OFF header)");
-  std::string next;
-  std::vector<long long> counts;
-  while (counts.size() < 3 && in >> next) {
-    if (next == "BINARY") return;  // binary OFF: OpenMesh reads counts that it checks itself
-    if (next[0] == '#') {
-      std::getline(in, next);
-      continue;
-    }
-    try {
-      size_t used = 0;
-      counts.push_back(std::stoll(next, &used));
-      if (used != next.size()) throw std::invalid_argument(next);
-    } catch (const std::exception&) {
-      throw input_error(path, "malformed OFF header (expected vertex, face and edge counts, got '" + next + "')");
-    }
-  }
-  if (counts.size() < 2) throw input_error(path, "truncated OFF header (no vertex and face counts)");
-  if (counts[0] < 0 || counts[1] < 0) throw input_error(path, "OFF header has negative counts");
-  // Every ASCII vertex takes at least 6 bytes ("0 0 0\n"), every face at least 8 ("3 0 1 2\n").
-  if (static_cast<std::uintmax_t>(counts[0]) > file_size / 6 || static_cast<std::uintmax_t>(counts[1]) > file_size / 8)
-    throw input_error(path, "OFF header claims " + std::to_string(counts[0]) + " vertices and " +
-                                std::to_string(counts[1]) + " faces, more than the file can hold");
-}
-
 }  // namespace
 
 void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, ReadInfo* info) {
@@ -155,7 +125,8 @@ void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, 
     throw input_error(path, "unknown mesh format '" + ext + "' (expected .off, .ply, .obj or .stl)");
   const std::uintmax_t size = fs::file_size(path, ec);
   if (size == 0) throw input_error(path, "empty file");
-  if (ext == ".off") check_off_header(path, size);
+  if (ext == ".off") check_off_file(path, size);
+  if (ext == ".ply") check_ply_file(path, size);
 
   SoupImporter soup;
   bool ok;

@@ -1,0 +1,379 @@
+#include "mesh_file_checks.h"
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string_view>
+#include <vector>
+
+#include "gisym/error.h"
+
+namespace gisym {
+namespace {
+
+// A token from a file, safe to print in a one-line message: printable ASCII, at most 24 chars.
+std::string shown(std::string_view token) {
+  std::string out;
+  for (const char c : token.substr(0, 24)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  return token.size() > 24 ? out + "..." : out;
+}
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    const size_t start = i;
+    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i > start) out.push_back(line.substr(start, i - start));
+  }
+  return out;
+}
+
+bool whole_integer(std::string_view t, long long& value) {
+  if (t.empty() || t.size() > 20) return false;
+  const std::string s(t);
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtoll(s.c_str(), &end, 10);
+  return errno == 0 && end == s.c_str() + s.size();
+}
+
+// True if `t` is a number; `value` may then be NaN or infinite (also on overflow).
+bool whole_real(std::string_view t, double& value) {
+  if (t.empty() || t.size() > 64) return false;
+  const std::string s(t);
+  char* end = nullptr;
+  value = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+// Lines of a text file after its header, numbered from 1 as an editor would.
+class Lines {
+ public:
+  explicit Lines(std::ifstream& in) : in_(in) {}
+  // The next line with a token, or false at the end of the file.
+  bool next(std::vector<std::string_view>& tokens) {
+    while (std::getline(in_, line_)) {
+      ++number_;
+      tokens = split(line_);
+      if (!tokens.empty()) return true;
+    }
+    return false;
+  }
+  long long number() const { return number_; }
+  void skip_header(long long lines) { number_ = lines; }
+
+ private:
+  std::ifstream& in_;
+  std::string line_;
+  long long number_ = 0;
+};
+
+void check_vertex(const std::string& path, long long index, const std::vector<std::string_view>& t, size_t first,
+                  long long line) {
+  for (size_t c = first; c < first + 3; ++c) {
+    double x = 0;
+    if (!whole_real(t[c], x))
+      throw input_error(path, "line " + std::to_string(line) + ": '" + shown(t[c]) + "' is not a coordinate");
+    if (!std::isfinite(x)) throw input_error(path, "vertex " + std::to_string(index) + " has a NaN or infinite coordinate");
+  }
+}
+
+std::string too_big(const char* format, long long vertices, long long faces) {
+  return std::string(format) + " header claims " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
+         " faces, more than the file can hold";
+}
+
+void check_binary_off(const std::string& path, std::ifstream& in, std::uintmax_t file_size) {
+  // OpenMesh reads binary OFF as little-endian 32-bit words: counts, float coordinates, and per
+  // face a corner count and the corner indices.
+  std::uintmax_t left = file_size - static_cast<std::uintmax_t>(in.tellg());
+  auto word = [&]() {
+    unsigned char b[4];
+    in.read(reinterpret_cast<char*>(b), 4);
+    left -= 4;
+    return static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 |
+           static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24;
+  };
+  if (left < 12) throw input_error(path, "truncated binary OFF header (no vertex and face counts)");
+  const std::uint32_t nv = word(), nf = word();
+  word();  // edge count, unused
+  if (nv > left / 12 || nf > (left - 12ull * nv) / 4) throw input_error(path, too_big("binary OFF", nv, nf));
+  in.seekg(12ll * nv, std::ios::cur);
+  left -= 12ull * nv;
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    if (left < 4) throw input_error(path, "truncated binary OFF: " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
+    const std::uint32_t corners = word();
+    if (corners > left / 4)
+      throw input_error(path, "binary OFF face " + std::to_string(f) + " claims " + std::to_string(corners) +
+                                  " corners, more than the file can hold");
+    for (std::uint32_t c = 0; c < corners; ++c) {
+      const std::uint32_t v = word();
+      if (v >= nv)
+        throw input_error(path, "face " + std::to_string(f) + " refers to vertex " + std::to_string(v) + ", which does not exist");
+    }
+  }
+  if (left > 0) throw input_error(path, std::to_string(left) + " bytes after the last face (a count in the header is too small?)");
+}
+
+}  // namespace
+
+void check_off_file(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string first;
+  std::getline(in, first);
+  const std::vector<std::string_view> head = split(first);
+  // OpenMesh's header: [ST][C][N]OFF, optionally followed by BINARY; it reads nothing else there.
+  std::string_view keyword = head.empty() ? std::string_view() : head[0];
+  const bool texcoords = keyword.substr(0, 2) == "ST";
+  if (texcoords) keyword.remove_prefix(2);
+  const bool colours = !keyword.empty() && keyword[0] == 'C';
+  if (colours) keyword.remove_prefix(1);
+  const bool normals = !keyword.empty() && keyword[0] == 'N';
+  if (normals) keyword.remove_prefix(1);
+  if (keyword != "OFF") throw input_error(path, "not an OFF file (the first line is not an OFF header)");
+  if (head.size() > 1 && head[1] == "BINARY") {
+    if (texcoords || colours || normals)
+      throw input_error(path, "binary OFF with colours, normals or texture coordinates is not supported");
+    if (head.size() > 2) throw input_error(path, "malformed binary OFF header");
+    return check_binary_off(path, in, file_size);
+  }
+  if (head.size() > 1 && head[1][0] != '#')
+    throw input_error(path, "the vertex and face counts must be on the line after '" + shown(head[0]) + "'");
+
+  Lines lines(in);
+  lines.skip_header(1);
+  std::vector<std::string_view> t;
+  // OpenMesh knows no comments in the body of an OFF file: it would misread them as numbers.
+  auto next = [&](const char* what) {
+    if (!lines.next(t)) return false;
+    for (const auto& token : t)
+      if (token[0] == '#')
+        throw input_error(path, "line " + std::to_string(lines.number()) + ": comments are not supported after the header (in " + what + ")");
+    return true;
+  };
+  if (!next("the counts")) throw input_error(path, "truncated OFF header (no vertex and face counts)");
+  long long nv = 0, nf = 0, ne = 0;
+  if (t.size() < 2 || t.size() > 3 || !whole_integer(t[0], nv) || !whole_integer(t[1], nf) ||
+      (t.size() == 3 && !whole_integer(t[2], ne)))
+    throw input_error(path, "malformed OFF header (expected vertex, face and edge counts, got '" + shown(t[0]) + "')");
+  if (nv < 0 || nf < 0) throw input_error(path, "OFF header has negative counts");
+  // Every ASCII vertex takes at least 6 bytes ("0 0 0\n"), every face at least 8 ("3 0 1 2\n").
+  if (static_cast<std::uintmax_t>(nv) > file_size / 6 || static_cast<std::uintmax_t>(nf) > file_size / 8)
+    throw input_error(path, too_big("OFF", nv, nf));
+
+  const size_t vertex_values = normals ? 6 : 3;
+  for (long long v = 0; v < nv; ++v) {
+    if (!next("a vertex"))
+      throw input_error(path, "truncated: " + std::to_string(v) + " of the header's " + std::to_string(nv) + " vertices");
+    if (t.size() < vertex_values)
+      throw input_error(path, "line " + std::to_string(lines.number()) + ": vertex " + std::to_string(v) + " has " +
+                                  std::to_string(t.size()) + " values, expected " + std::to_string(vertex_values));
+    check_vertex(path, v, t, 0, lines.number());
+  }
+  for (long long f = 0; f < nf; ++f) {
+    if (!next("a face"))
+      throw input_error(path, "truncated: " + std::to_string(f) + " of the header's " + std::to_string(nf) + " faces");
+    long long corners = 0;
+    if (!whole_integer(t[0], corners) || corners < 0 || static_cast<size_t>(corners) > t.size() - 1)
+      throw input_error(path, "line " + std::to_string(lines.number()) + ": face " + std::to_string(f) + " announces '" +
+                                  shown(t[0]) + "' corners but lists " + std::to_string(t.size() - 1) + " values");
+    // OpenMesh reads face colours only with a COFF header; elsewhere they would shift every face.
+    if (!colours && static_cast<size_t>(corners) + 1 < t.size())
+      throw input_error(path, "line " + std::to_string(lines.number()) + ": face " + std::to_string(f) +
+                                  " has values after its corners (face colours need a COFF header)");
+    for (long long c = 1; c <= corners; ++c) {
+      long long v = 0;
+      if (!whole_integer(t[static_cast<size_t>(c)], v))
+        throw input_error(path, "line " + std::to_string(lines.number()) + ": '" + shown(t[static_cast<size_t>(c)]) +
+                                    "' is not a vertex index");
+      if (v < 0 || v >= nv)
+        throw input_error(path, "face " + std::to_string(f) + " refers to vertex " + std::to_string(v) + ", which does not exist");
+    }
+  }
+  if (next("the end"))
+    throw input_error(path, "line " + std::to_string(lines.number()) + ": data after the header's " + std::to_string(nv) +
+                                " vertices and " + std::to_string(nf) + " faces (a count is too small?)");
+}
+
+namespace {
+
+struct PlyProperty {
+  std::string name;
+  int size = 0;        // bytes of the value, or of each list item
+  int count_size = 0;  // bytes of a list's count; 0: not a list
+  bool count_signed = false;
+};
+
+struct PlyElement {
+  std::string name;
+  long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+int ply_type_size(std::string_view type, bool* is_signed = nullptr) {
+  static const struct {
+    const char* name;
+    int size;
+    bool is_signed;
+  } types[] = {{"char", 1, true},    {"int8", 1, true},    {"uchar", 1, false},  {"uint8", 1, false},
+               {"short", 2, true},   {"int16", 2, true},   {"ushort", 2, false}, {"uint16", 2, false},
+               {"int", 4, true},     {"int32", 4, true},   {"uint", 4, false},   {"uint32", 4, false},
+               {"float", 4, true},   {"float32", 4, true}, {"double", 8, true},  {"float64", 8, true}};
+  for (const auto& t : types)
+    if (type == t.name) {
+      if (is_signed) *is_signed = t.is_signed;
+      return t.size;
+    }
+  return 0;
+}
+
+}  // namespace
+
+void check_ply_file(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::vector<PlyElement> elements;
+  std::string format;
+  long long header_lines = 0;
+  auto header_error = [&](const std::string& problem) {
+    return input_error(path, "PLY header line " + std::to_string(header_lines) + ": " + problem);
+  };
+  for (;;) {
+    if (!std::getline(in, line)) throw input_error(path, "truncated PLY header (no end_header)");
+    ++header_lines;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::vector<std::string_view> t = split(line);
+    if (header_lines == 1) {
+      if (t.size() != 1 || t[0] != "ply") throw input_error(path, "not a PLY file (the first line is not 'ply')");
+      continue;
+    }
+    if (t.empty() || t[0] == "comment" || t[0] == "obj_info") continue;
+    if (t[0] == "end_header") break;
+    if (t[0] == "format") {
+      if (t.size() != 3 || (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian"))
+        throw header_error("unknown format '" + shown(line) + "'");
+      format = std::string(t[1]);
+    } else if (t[0] == "element") {
+      long long count = 0;
+      if (t.size() != 3 || !whole_integer(t[2], count)) throw header_error("malformed element line '" + shown(line) + "'");
+      if (count < 0) throw header_error("element '" + shown(t[1]) + "' has a negative count");
+      elements.push_back({std::string(t[1]), count, {}});
+    } else if (t[0] == "property") {
+      if (elements.empty()) throw header_error("property before any element");
+      PlyProperty p;
+      if (t.size() == 5 && t[1] == "list") {
+        p.count_size = ply_type_size(t[2], &p.count_signed);
+        p.size = ply_type_size(t[3]);
+        const bool integer_count = p.count_size > 0 && t[2].find("float") == std::string_view::npos &&
+                                   t[2] != "double";
+        if (!integer_count || p.size == 0) throw header_error("unknown list type in '" + shown(line) + "'");
+        p.name = std::string(t[4]);
+      } else if (t.size() == 3) {
+        p.size = ply_type_size(t[1]);
+        if (p.size == 0) throw header_error("unknown property type '" + shown(t[1]) + "'");
+        p.name = std::string(t[2]);
+      } else {
+        throw header_error("malformed property line '" + shown(line) + "'");
+      }
+      elements.back().properties.push_back(p);
+    } else {
+      throw header_error("unknown keyword '" + shown(t[0]) + "'");
+    }
+  }
+  if (format.empty()) throw input_error(path, "PLY header has no format line");
+  const std::uintmax_t body = file_size - static_cast<std::uintmax_t>(in.tellg());
+
+  if (format == "ascii") {
+    // One line per element instance, holding exactly its properties' values.
+    Lines lines(in);
+    lines.skip_header(header_lines);
+    std::vector<std::string_view> t;
+    for (const PlyElement& e : elements) {
+      if (static_cast<std::uintmax_t>(e.count) > body / 2)  // a line takes at least 2 bytes ("0\n")
+        throw input_error(path, "PLY header claims " + std::to_string(e.count) + " " + shown(e.name) +
+                                    " elements, more than the file can hold");
+      for (long long k = 0; k < e.count; ++k) {
+        if (!lines.next(t))
+          throw input_error(path, "truncated: " + std::to_string(k) + " of the header's " + std::to_string(e.count) + " " +
+                                      shown(e.name) + " elements");
+        size_t at = 0;
+        for (const PlyProperty& p : e.properties) {
+          long long n = 1;
+          if (p.count_size > 0) {
+            if (at >= t.size() || !whole_integer(t[at], n) || n < 0 || static_cast<size_t>(n) > t.size() - at - 1)
+              throw input_error(path, "line " + std::to_string(lines.number()) + ": list '" + shown(p.name) +
+                                          "' announces more values than the line holds");
+            ++at;
+          }
+          for (long long i = 0; i < n; ++i, ++at) {
+            double x = 0;
+            if (at >= t.size() || !whole_real(t[at], x))
+              throw input_error(path, "line " + std::to_string(lines.number()) + ": too few or malformed values for " +
+                                          shown(e.name) + " " + std::to_string(k));
+            if (e.name == "vertex" && !std::isfinite(x) && (p.name == "x" || p.name == "y" || p.name == "z"))
+              throw input_error(path, "vertex " + std::to_string(k) + " has a NaN or infinite coordinate");
+          }
+        }
+        if (at != t.size())
+          throw input_error(path, "line " + std::to_string(lines.number()) + ": more values than the properties of " +
+                                      shown(e.name) + " " + std::to_string(k));
+      }
+    }
+    if (lines.next(t))
+      throw input_error(path, "line " + std::to_string(lines.number()) + ": data after the last element (a count is too small?)");
+    return;
+  }
+
+  // Binary: walk every element, reading only list counts.
+  const bool big_endian = format == "binary_big_endian";
+  std::uintmax_t left = body;
+  auto consume = [&](std::uintmax_t bytes, const PlyElement& e, long long k) {
+    if (bytes > left) throw input_error(path, "truncated: the file ends inside " + shown(e.name) + " " + std::to_string(k));
+    left -= bytes;
+  };
+  for (const PlyElement& e : elements) {
+    std::uintmax_t fixed = 0;
+    for (const PlyProperty& p : e.properties) fixed += static_cast<std::uintmax_t>(p.count_size > 0 ? p.count_size : p.size);
+    if (fixed == 0 && e.count > 0) throw input_error(path, "PLY element '" + shown(e.name) + "' has no properties");
+    if (fixed > 0 && static_cast<std::uintmax_t>(e.count) > left / fixed)
+      throw input_error(path, "PLY header claims " + std::to_string(e.count) + " " + shown(e.name) +
+                                  " elements, more than the file can hold");
+    for (long long k = 0; k < e.count; ++k)
+      for (const PlyProperty& p : e.properties) {
+        if (p.count_size == 0) {
+          consume(static_cast<std::uintmax_t>(p.size), e, k);
+          in.seekg(p.size, std::ios::cur);
+          continue;
+        }
+        consume(static_cast<std::uintmax_t>(p.count_size), e, k);
+        unsigned char b[4] = {0, 0, 0, 0};
+        in.read(reinterpret_cast<char*>(b), p.count_size);
+        std::uint32_t raw = 0;
+        for (int i = 0; i < p.count_size; ++i)
+          raw |= static_cast<std::uint32_t>(b[big_endian ? p.count_size - 1 - i : i]) << (8 * i);
+        long long n = raw;
+        if (p.count_signed && (raw >> (8 * p.count_size - 1)) & 1u) n -= 1ll << (8 * p.count_size);
+        if (n < 0 || static_cast<std::uintmax_t>(n) > left / static_cast<std::uintmax_t>(p.size))
+          throw input_error(path, shown(e.name) + " " + std::to_string(k) + ": list '" + shown(p.name) + "' claims " +
+                                      std::to_string(n) + " values, more than the file holds");
+        consume(static_cast<std::uintmax_t>(n) * static_cast<std::uintmax_t>(p.size), e, k);
+        in.seekg(n * p.size, std::ios::cur);
+      }
+  }
+  if (!in) throw input_error(path, "unreadable PLY data");
+  // Tolerate trailing line breaks some writers append; anything else means a count is too small.
+  const std::uintmax_t trailing = left;
+  char c = 0;
+  while (left > 0 && in.get(c)) {
+    --left;
+    if (!std::isspace(static_cast<unsigned char>(c)))
+      throw input_error(path, std::to_string(trailing) + " bytes after the last element (a count in the header is too small?)");
+  }
+}
+
+}  // namespace gisym
