@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(GISYM_BUILD_TESTS "Build the C++ unit tests" ON)
+option(GISYM_FUZZ "Build the libFuzzer target gisym_fuzz_read_mesh (needs clang; scripts/fuzz)" OFF)
 
 # Dependencies: all from Debian 12's packages (scripts/setup installs them).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -63,6 +64,17 @@ if(GISYM_BUILD_TESTS)
   add_executable(gisym_unit_tests tests/unit_tests.cpp)
   target_link_libraries(gisym_unit_tests PRIVATE gisym)
   add_test(NAME unit_tests COMMAND gisym_unit_tests)
+endif()
+
+if(GISYM_FUZZ)
+  # The read-and-validate path only, compiled into the target itself so that all of it is
+  # instrumented (OpenMesh's library is not).
+  add_executable(gisym_fuzz_read_mesh tests/fuzz/fuzz_read_mesh.cpp
+    src/read_mesh.cpp src/mesh_file_checks.cpp src/validate_mesh.cpp)
+  target_include_directories(gisym_fuzz_read_mesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(gisym_fuzz_read_mesh PRIVATE Eigen3::Eigen OpenMeshCore)
+  target_compile_options(gisym_fuzz_read_mesh PRIVATE -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+  target_link_options(gisym_fuzz_read_mesh PRIVATE -fsanitize=fuzzer,address,undefined)
 endif()
 
 # Install and export gisym::gisym so that other projects can find_package(gisym).

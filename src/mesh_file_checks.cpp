@@ -1,5 +1,6 @@
 #include "mesh_file_checks.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -253,9 +254,12 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
       continue;
     }
     if (t.empty() || t[0] == "comment" || t[0] == "obj_info") continue;
-    if (t[0] == "end_header") break;
+    if (t[0] == "end_header") {
+      if (t.size() != 1) throw header_error("malformed end_header line");
+      break;
+    }
     if (t[0] == "format") {
-      if (t.size() != 3 || (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian"))
+      if (t.size() != 3 || t[2] != "1.0" || (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian"))
         throw header_error("unknown format '" + shown(line) + "'");
       format = std::string(t[1]);
     } else if (t[0] == "element") {
@@ -274,9 +278,11 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
         if (!integer_count || p.size == 0) throw header_error("unknown list type in '" + shown(line) + "'");
         p.name = std::string(t[4]);
       } else if (t.size() == 3) {
-        p.size = ply_type_size(t[1]);
-        if (p.size == 0) throw header_error("unknown property type '" + shown(t[1]) + "'");
-        p.name = std::string(t[2]);
+        // OpenMesh also accepts "property NAME TYPE".
+        const bool name_first = ply_type_size(t[1]) == 0;
+        p.size = ply_type_size(t[name_first ? 2 : 1]);
+        if (p.size == 0) throw header_error("unknown property type in '" + shown(line) + "'");
+        p.name = std::string(t[name_first ? 1 : 2]);
       } else {
         throw header_error("malformed property line '" + shown(line) + "'");
       }
@@ -286,7 +292,22 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
     }
   }
   if (format.empty()) throw input_error(path, "PLY header has no format line");
-  const std::uintmax_t body = file_size - static_cast<std::uintmax_t>(in.tellg());
+  const std::streamoff body_start = in.tellg();
+  const std::uintmax_t body = file_size - static_cast<std::uintmax_t>(body_start);
+  if (format != "ascii") {
+    // OpenMesh finds binary data 12 bytes ("\nend_header\n", 14 with \r\n) after the end of the
+    // header's last token: anything else between them would shift every value it reads.
+    std::string tail(14, '\0');
+    const std::streamoff from = std::max<std::streamoff>(0, body_start - 14);
+    in.seekg(from);
+    in.read(&tail[0], body_start - from);
+    tail.resize(static_cast<size_t>(body_start - from));
+    auto ends = [&](const std::string& e) { return tail.size() > e.size() && tail.compare(tail.size() - e.size(), e.size(), e) == 0 &&
+                                            !std::isspace(static_cast<unsigned char>(tail[tail.size() - e.size() - 1])); };
+    if (!ends("\nend_header\n") && !ends("\r\nend_header\r\n"))
+      throw input_error(path, "binary PLY header must end with a line 'end_header' right after its last line's last word");
+    in.seekg(body_start);
+  }
 
   if (format == "ascii") {
     // One line per element instance, holding exactly its properties' values.
