@@ -208,19 +208,117 @@ def make_bad_input(kind, d):
         p = d / "tetra.off"
         p.write_text(off_text(TETRA_V, TETRA_F))
         return p
+    if kind in PLY_CASES:
+        p = d / (kind + ".ply")
+        p.write_bytes(PLY_CASES[kind](V, F))
+        return p
+    if kind in OFF_CASES:
+        p = d / (kind + ".off")
+        p.write_bytes(OFF_CASES[kind](V, F))
+        return p
     raise KeyError(kind)
 
 
-BAD_INPUTS = [
-    "missing", "directory", "unknown_extension", "no_extension", "empty", "garbage_off",
-    "garbage_ply", "garbage_obj", "garbage_stl", "truncated_off", "header_only_off",
-    "face_index_out_of_range", "negative_face_index", "nan_coordinate", "inf_coordinate",
-    "degenerate_only", "no_faces", "two_components", "tetrahedron",
-]
+def ply_bytes(V, F, fmt="binary_little_endian", n_v=None, n_f=None, list_count=None, version="1.0"):
+    """A PLY file of V, F whose header may lie: n_v, n_f replace the counts in the header,
+    list_count replaces the corner count of the first face."""
+    head = ("ply\nformat %s %s\nelement vertex %d\nproperty float x\nproperty float y\n"
+            "property float z\nelement face %d\nproperty list uchar int vertex_indices\nend_header\n"
+            % (fmt, version, len(V) if n_v is None else n_v, len(F) if n_f is None else n_f)).encode()
+    counts = np.full(len(F), 3)
+    if list_count is not None:
+        counts[0] = list_count
+    if fmt == "ascii":
+        body = "".join("%r %r %r\n" % tuple(map(float, p)) for p in V)
+        body += "".join("%d %d %d %d\n" % (c, *f) for c, f in zip(counts, F))
+        return head + body.encode()
+    faces = np.empty(len(F), dtype=[("n", "u1"), ("idx", "<i4", (3,))])
+    faces["n"] = np.minimum(counts, 255)
+    faces["idx"] = F
+    return head + np.asarray(V, dtype="<f4").tobytes() + faces.tobytes()
+
+
+def _binary_off(V, F, n_v=None, n_f=None):
+    head = b"OFF BINARY\n" + np.array([len(V) if n_v is None else n_v, len(F) if n_f is None else n_f, 0],
+                                       dtype="<u4").tobytes()
+    faces = np.hstack([np.full((len(F), 1), 3), F]).astype("<u4")
+    return head + np.asarray(V, dtype="<f4").tobytes() + faces.tobytes()
+
+
+def _off_header_lies(V, F, counts):
+    text = off_text(V, F).split("\n", 2)
+    return ("OFF\n%s\n%s" % (counts, text[2])).encode()
+
+
+PLY_CASES = {
+    "ply_truncated_binary": lambda V, F: ply_bytes(V, F)[:-100],
+    "ply_truncated_ascii": lambda V, F: ply_bytes(V, F, fmt="ascii")[:-100],
+    "ply_vertex_count_too_small": lambda V, F: ply_bytes(V, F, n_v=len(V) - 3),
+    "ply_face_count_too_small": lambda V, F: ply_bytes(V, F, n_f=len(F) - 3),
+    "ply_face_count_too_small_ascii": lambda V, F: ply_bytes(V, F, fmt="ascii", n_f=len(F) - 3),
+    "ply_vertex_count_negative": lambda V, F: ply_bytes(V, F, n_v=-5),
+    "ply_vertex_count_huge": lambda V, F: ply_bytes(V, F, n_v=4000000000),
+    "ply_face_count_huge_ascii": lambda V, F: ply_bytes(V, F, fmt="ascii", n_f=999999999),
+    "ply_list_count_lies": lambda V, F: ply_bytes(V, F, list_count=200),
+    "ply_list_count_huge_ascii": lambda V, F: ply_bytes(V, F, fmt="ascii", list_count=200000000),
+    "ply_bad_version": lambda V, F: ply_bytes(V, F, version="!.0"),
+}
+OFF_CASES = {
+    "off_counts_huge": lambda V, F: _off_header_lies(V, F, "900000000 900000000 0"),
+    "off_counts_negative": lambda V, F: _off_header_lies(V, F, "-5 %d 0" % len(F)),
+    "off_face_count_too_small": lambda V, F: _off_header_lies(V, F, "%d %d 0" % (len(V), len(F) - 3)),
+    "off_vertex_count_too_small": lambda V, F: _off_header_lies(V, F, "%d %d 0" % (len(V) - 3, len(F))),
+    "off_counts_on_header_line": lambda V, F: b"OFF " + off_text(V, F).split("\n", 1)[1].encode(),
+    "off_face_corner_count_huge": lambda V, F: off_text(V, F).replace("\n3 ", "\n100000000 ", 1).encode(),
+    "off_binary_counts_huge": lambda V, F: _binary_off(V, F, n_v=900000000, n_f=900000000),
+    "off_binary_truncated": lambda V, F: _binary_off(V, F)[:-10],
+}
+
+# Every refused input and the problem its one-line error must state.
+BAD_INPUTS = {
+    "missing": "no such file",
+    "directory": "is a directory, not a mesh file",
+    "unknown_extension": "unknown mesh format '.xyz'",
+    "no_extension": "unknown mesh format ''",
+    "empty": "empty file",
+    "garbage_off": "not an OFF file",
+    "garbage_ply": "not a PLY file",
+    "garbage_obj": "no vertices",
+    "garbage_stl": "no vertices",
+    "truncated_off": "vertex 119 has 2 values, expected 3",
+    "header_only_off": "truncated OFF header (no vertex and face counts)",
+    "face_index_out_of_range": "face 5 refers to vertex 169, which does not exist",
+    "negative_face_index": "face 3 refers to vertex -1, which does not exist",
+    "nan_coordinate": "vertex 10 has a NaN or infinite coordinate",
+    "inf_coordinate": "vertex 4 has a NaN or infinite coordinate",
+    "degenerate_only": "all 77 faces are degenerate (zero area)",
+    "no_faces": "no faces",
+    "two_components": "has 2 connected components (use --largest-component",
+    "tetrahedron": "has 4 usable vertices; at least 18 are needed for 15 eigenpairs",
+    "ply_truncated_binary": "face 312: list 'vertex_indices' claims 3 values, more than the file holds",
+    "ply_truncated_ascii": "line 483: list 'vertex_indices' announces more values than the line holds",
+    "ply_vertex_count_too_small": "truncated: the file ends inside face 256",
+    "ply_face_count_too_small": "39 bytes after the last element (a count in the header is too small?)",
+    "ply_face_count_too_small_ascii": "line 489: data after the last element (a count is too small?)",
+    "ply_vertex_count_negative": "element 'vertex' has a negative count",
+    "ply_vertex_count_huge": "PLY header claims 4000000000 vertex elements, more than the file can hold",
+    "ply_face_count_huge_ascii": "PLY header claims 999999999 face elements, more than the file can hold",
+    "ply_list_count_lies": "truncated: the file ends inside face 156",
+    "ply_list_count_huge_ascii": "list 'vertex_indices' announces more values than the line holds",
+    "ply_bad_version": "unknown format 'format binary_little_end",
+    "off_counts_huge": "OFF header claims 900000000 vertices and 900000000 faces, more than the file can hold",
+    "off_counts_negative": "OFF header has negative counts",
+    "off_face_count_too_small": "data after the header's 162 vertices and 317 faces (a count is too small?)",
+    "off_vertex_count_too_small": "face 0 announces '-0.9510565162951536' corners but lists 2 values",
+    "off_counts_on_header_line": "the vertex and face counts must be on the line after 'OFF'",
+    "off_face_corner_count_huge": "face 0 announces '100000000' corners but lists 3 values",
+    "off_binary_counts_huge": "binary OFF header claims 900000000 vertices and 900000000 faces",
+    "off_binary_truncated": "the file ends inside face 319 (truncated, or its corner count 3 is wrong)",
+}
 
 
 @pytest.mark.parametrize("with_output_dir", [False, True], ids=["default_out", "dash_o"])
-@pytest.mark.parametrize("kind", BAD_INPUTS)
+@pytest.mark.parametrize("kind", sorted(BAD_INPUTS))
 def test_bad_input(gisym_bin, tmp_path, kind, with_output_dir):
     src = tmp_path / "src"
     src.mkdir()
@@ -236,6 +334,7 @@ def test_bad_input(gisym_bin, tmp_path, kind, with_output_dir):
     except subprocess.TimeoutExpired:
         pytest.fail("gisym did not finish within 60 s on %s input" % kind)
     check_error(res, 3, must_name=mesh.name)
+    assert mesh.name + ": " in res.stderr and BAD_INPUTS[kind] in res.stderr, res.stderr
     assert res.stdout.strip() == "", "stdout on failure: %r" % res.stdout
     assert listing(work) == [], "a failed run left output behind: %s" % listing(work)
     assert listing(src) == before

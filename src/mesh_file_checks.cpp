@@ -110,8 +110,8 @@ void check_binary_off(const std::string& path, std::ifstream& in, std::uintmax_t
     if (left < 4) throw input_error(path, "truncated binary OFF: " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
     const std::uint32_t corners = word();
     if (corners > left / 4)
-      throw input_error(path, "binary OFF face " + std::to_string(f) + " claims " + std::to_string(corners) +
-                                  " corners, more than the file can hold");
+      throw input_error(path, "binary OFF: the file ends inside face " + std::to_string(f) + " (truncated, or its corner count " +
+                                  std::to_string(corners) + " is wrong)");
     for (std::uint32_t c = 0; c < corners; ++c) {
       const std::uint32_t v = word();
       if (v >= nv)
