@@ -103,6 +103,9 @@ std::vector<std::string> notes(const DetectReport& r, const DetectOptions& optio
   if (r.mesh.degenerate_faces > 0) out.push_back(std::to_string(r.mesh.degenerate_faces) + " degenerate (zero-area) faces were dropped");
   if (r.mesh.unreferenced_vertices > 0)
     out.push_back(std::to_string(r.mesh.unreferenced_vertices) + " vertices used by no face map to themselves");
+  if (r.mesh.duplicate_vertices > 0)
+    out.push_back(std::to_string(r.mesh.duplicate_vertices) +
+                  " vertices repeat the position of an earlier vertex; they were kept as separate vertices");
   if (r.used_largest_component)
     out.push_back("the largest of " + std::to_string(r.mesh.components) + " components was processed; the " +
                   std::to_string(r.mesh.vertices - r.used_vertices - r.mesh.unreferenced_vertices) +
@@ -131,6 +134,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     << ", \"faces\": " << r.mesh.faces << ", \"area\": " << num(r.mesh.area) << ", \"components\": " << r.mesh.components
     << ", \"polygon_faces\": " << r.read.polygon_faces << ", \"rejected_faces\": " << r.read.rejected_faces
     << ", \"degenerate_faces\": " << r.mesh.degenerate_faces << ", \"unreferenced_vertices\": " << r.mesh.unreferenced_vertices
+    << ", \"duplicate_vertices\": " << r.mesh.duplicate_vertices
     << ", \"used_vertices\": " << r.used_vertices << ", \"used_largest_component\": " << boolean(r.used_largest_component)
     << "},\n";
   j << "  \"options\": {";

@@ -22,6 +22,21 @@ int find_root(std::vector<int>& parent, int x) {
   return x;
 }
 
+// Vertices whose coordinates equal an earlier vertex's exactly.
+int count_duplicates(const Eigen::MatrixXd& V) {
+  std::vector<Eigen::Index> order(static_cast<size_t>(V.rows()));
+  std::iota(order.begin(), order.end(), 0);
+  auto less = [&](Eigen::Index a, Eigen::Index b) {  // lexicographic; coordinates are finite here
+    for (int c = 0; c < 3; ++c)
+      if (V(a, c) != V(b, c)) return V(a, c) < V(b, c);
+    return false;
+  };
+  std::sort(order.begin(), order.end(), less);
+  int duplicates = 0;
+  for (size_t k = 1; k < order.size(); ++k) duplicates += V.row(order[k]) == V.row(order[k - 1]);
+  return duplicates;
+}
+
 }  // namespace
 
 double surface_area(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
@@ -85,6 +100,7 @@ void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::Mat
   info.components = connected_components(info.vertices, F, labels);
   info.unreferenced_vertices = static_cast<int>((labels.array() < 0).count());
   info.area = surface_area(V, F);
+  info.duplicate_vertices = count_duplicates(V);
   if (component_labels) *component_labels = std::move(labels);
 }
 

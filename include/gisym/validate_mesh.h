@@ -12,6 +12,7 @@ struct MeshInfo {
   int faces = 0;                   // #F of the input, before dropping degenerate faces
   int degenerate_faces = 0;        // faces dropped: zero area or repeated corners
   int unreferenced_vertices = 0;   // vertices that no face uses (they map to themselves)
+  int duplicate_vertices = 0;      // vertices at exactly the position of an earlier one (kept as they are)
   int components = 0;              // connected components among the referenced vertices
   double area = 0;                 // total surface area, in the input's units squared
 };
