@@ -25,6 +25,7 @@ add_library(gisym SHARED
   src/read_mesh.cpp
   src/mesh_file_checks.cpp
   src/validate_mesh.cpp
+  src/memory_estimate.cpp
   src/edge_graph.cpp
   src/laplacian.cpp
   src/laplace_spectrum.cpp

@@ -76,6 +76,16 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   V = (V.rowwise() - centroid) / std::sqrt(surface_area(V, F));
   timer.done("validate");
 
+  // Refuse now, not when the allocator gives out, a problem that would not fit.
+  const int n = static_cast<int>(V.rows());
+  int count = std::min(std::max({o.eigenpairs, o.dims + 2, o.refine_basis}), n - 1);
+  report.memory = estimate_memory(V, F, o.laplacian == LaplacianKind::Belkin, o.belkin_hs, o.belkin_rho,
+                                  o.belkin_geodesic, count);
+  if (report.memory.total > static_cast<double>(o.max_memory))
+    throw Error(ErrorKind::Computation, path + ": needs an estimated " + format_size(report.memory.total) +
+                                            " of memory, more than --max-memory " + format_size(static_cast<double>(o.max_memory)));
+  timer.done("memory estimate");
+
   // 2. Laplacian.
   progress("Laplacian (" + std::string(o.laplacian == LaplacianKind::Belkin ? "belkin" : "cotan") + ") on " +
            std::to_string(V.rows()) + " vertices");
@@ -88,8 +98,6 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   timer.done("laplacian");
 
   // 3. Spectrum: more eigenpairs while fewer than d non-repeated ones are found.
-  const int n = static_cast<int>(V.rows());
-  int count = std::min(std::max({o.eigenpairs, o.dims + 2, o.refine_basis}), n - 1);
   Eigen::MatrixXd evecs;
   for (;;) {
     progress("eigensolve: " + std::to_string(count) + " eigenpairs");

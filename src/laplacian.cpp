@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <numeric>
 #include <vector>
 
 #include "gisym/edge_graph.h"
@@ -20,38 +21,50 @@ Eigen::VectorXd vertex_areas(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F)
   return A;
 }
 
-void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho, bool geodesic,
-                      Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A) {
-  A = vertex_areas(V, F);
+double belkin_kernel_width(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs) {
   double edge_sum = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int c = 0; c < 3; ++c) edge_sum += (V.row(F(f, c)) - V.row(F(f, (c + 1) % 3))).norm();
-  const double h = hs * edge_sum / (3.0 * static_cast<double>(F.rows()));
-  const double scale = 4.0 / (M_PI * h * h * h * h);
+  return hs * edge_sum / (3.0 * static_cast<double>(F.rows()));
+}
 
-  // neighbours[i]: (j, d_ij) for every j within rho * h.
-  std::vector<std::vector<std::pair<int, double>>> neighbours(static_cast<size_t>(V.rows()));
+std::vector<std::vector<std::pair<int, double>>> belkin_neighbours(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                                                   double radius, bool geodesic,
+                                                                   const std::vector<int>& rows) {
+  std::vector<std::vector<std::pair<int, double>>> neighbours(rows.size());
   if (geodesic) {
     // Neighbours reached along the surface; the kernel still uses their Euclidean distance,
     // which within a few h is the geodesic one (edge paths zig-zag: they exceed it by up to
     // about 15%, hence the slack in the search radius).
     const EdgeGraph graph(V, F);
     std::vector<std::pair<int, double>> reached;
-    for (Eigen::Index i = 0; i < V.rows(); ++i) {
-      graph.within(static_cast<int>(i), 1.25 * rho * h, reached);
+    for (size_t k = 0; k < rows.size(); ++k) {
+      graph.within(rows[k], 1.25 * radius, reached);
       for (const auto& [j, path] : reached) {
-        const double d = (V.row(i) - V.row(j)).norm();
-        if (d < rho * h) neighbours[static_cast<size_t>(i)].emplace_back(j, d);
+        const double d = (V.row(rows[k]) - V.row(j)).norm();
+        if (d < radius) neighbours[k].emplace_back(j, d);
       }
     }
   } else {
     const RowMatrix points = V;
+    RowMatrix queries(static_cast<Eigen::Index>(rows.size()), 3);
+    for (size_t k = 0; k < rows.size(); ++k) queries.row(static_cast<Eigen::Index>(k)) = V.row(rows[k]);
     std::vector<std::vector<int>> close;
-    NearestNeighbors(points).within(points, rho * h, close);
-    for (Eigen::Index i = 0; i < V.rows(); ++i)
-      for (const int j : close[static_cast<size_t>(i)])
-        neighbours[static_cast<size_t>(i)].emplace_back(j, (V.row(i) - V.row(j)).norm());
+    NearestNeighbors(points).within(queries, radius, close);
+    for (size_t k = 0; k < rows.size(); ++k)
+      for (const int j : close[k]) neighbours[k].emplace_back(j, (V.row(rows[k]) - V.row(j)).norm());
   }
+  return neighbours;
+}
+
+void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho, bool geodesic,
+                      Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A) {
+  A = vertex_areas(V, F);
+  const double h = belkin_kernel_width(V, F, hs);
+  const double scale = 4.0 / (M_PI * h * h * h * h);
+  std::vector<int> all(static_cast<size_t>(V.rows()));
+  std::iota(all.begin(), all.end(), 0);
+  const auto neighbours = belkin_neighbours(V, F, rho * h, geodesic, all);
 
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(V.rows());

@@ -397,4 +397,17 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
   }
 }
 
+void check_obj_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  Lines lines(in);
+  std::vector<std::string_view> t;
+  while (lines.next(t)) {
+    if (t[0] != "f") continue;
+    for (size_t c = 1; c < t.size(); ++c)
+      if (t[c][0] == '/')
+        throw input_error(path, "line " + std::to_string(lines.number()) + ": face corner '" + shown(t[c]) +
+                                    "' has no vertex index");
+  }
+}
+
 }  // namespace gisym

@@ -1,5 +1,7 @@
 #include "gisym/options.h"
 
+#include <cctype>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,6 +40,24 @@ int parse_int(const std::string& text, int lo, int hi) {
     throw std::invalid_argument("expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
                                 "], got '" + text + "'");
   return static_cast<int>(v);
+}
+
+// A size in bytes, with an optional binary suffix: 500M, 8G, 1.5G, 2T, 4096.
+std::uint64_t parse_size(const std::string& text) {
+  size_t used = 0;
+  double v = -1;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const std::string suffix = used > 0 ? text.substr(used) : "";
+  const std::string units = "KMGT";
+  const size_t power = suffix.empty() ? 0 : units.find(static_cast<char>(std::toupper(suffix[0]))) + 1;
+  const bool suffix_ok = suffix.empty() || ((suffix.size() == 1 || suffix.substr(1) == "iB" || suffix.substr(1) == "B") && power > 0);
+  if (used == 0 || !suffix_ok || !(v >= 1) || v * std::pow(1024.0, power) > 1e18)
+    throw std::invalid_argument("expected a size such as 500M, 8G or 1.5G (K, M, G, T: powers of 1024), got '" + text + "'");
+  return static_cast<std::uint64_t>(v * std::pow(1024.0, power));
 }
 
 // One table row per option: its name, the field it sets, the accepted range and its help.
@@ -85,6 +105,11 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  "also write symmetry-<k>.ply, the mesh coloured so that each vertex and its image share a colour"),
       GISYM_FLAG("largest-component", largest_component,
                  "process the largest connected component; other vertices map to themselves"),
+      OptionSpec{"max-memory", "SIZE",
+                 "refuse a mesh whose estimated peak memory exceeds SIZE (500M, 8G; bytes without a suffix); "
+                 "default: 80% of this machine's memory",
+                 [](const DetectOptions& o) { return std::to_string(o.max_memory); },
+                 [](DetectOptions& o, const std::string& v) { o.max_memory = parse_size(v); }},
       GISYM_REAL("negative-threshold", detection.negative_threshold, 0, 10,
                  "normalised E_i at or below which an eigenfunction is potentially negative (paper 4.1)"),
       GISYM_REAL("coupling-threshold", detection.coupling_threshold, 0, 10,

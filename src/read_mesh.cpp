@@ -127,6 +127,7 @@ void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, 
   if (size == 0) throw input_error(path, "empty file");
   if (ext == ".off") check_off_file(path, size);
   if (ext == ".ply") check_ply_file(path, size);
+  if (ext == ".obj") check_obj_file(path);
 
   SoupImporter soup;
   bool ok;

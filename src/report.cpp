@@ -147,6 +147,10 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
   }
   j << "},\n";
   j << "  \"eigenvalues\": " << array(std::vector<double>(r.eigenvalues.data(), r.eigenvalues.data() + r.eigenvalues.size()), num) << ",\n";
+  j << "  \"memory\": {\"estimate\": " << num(std::round(r.memory.total)) << ", \"limit\": " << options.max_memory
+    << ", \"laplacian_nonzeros\": " << num(std::round(r.memory.laplacian_nonzeros))
+    << ", \"factor_nonzeros\": " << num(std::round(r.memory.factor_nonzeros)) << ", \"assembly\": " << num(std::round(r.memory.assembly))
+    << ", \"solve\": " << num(std::round(r.memory.solve)) << "},\n";
   j << "  \"eigensolver\": {\"iterations\": " << r.spectrum.iterations << ", \"operations\": " << r.spectrum.operations
     << ", \"max_residual\": " << num(r.spectrum.max_residual) << "},\n";
   j << "  \"repeated\": " << ints(r.repeated) << ",\n";

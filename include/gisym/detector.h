@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gisym/laplace_spectrum.h"
+#include "gisym/memory_estimate.h"
 #include "gisym/read_mesh.h"
 #include "gisym/symmetry_detection.h"
 #include "gisym/validate_mesh.h"
@@ -54,6 +55,9 @@ struct DetectOptions {
   int refine_basis = 60;
   // Also write symmetry-<k>.ply: the mesh with per-vertex colours that v and its image share.
   bool colored = false;
+  // Refuse, before the big allocations, a mesh whose estimated peak memory (estimate_memory())
+  // exceeds this many bytes. The default depends on the machine: 80% of its physical memory.
+  std::uint64_t max_memory = default_memory_limit();
   DetectionOptions detection;
 };
 
@@ -78,6 +82,7 @@ struct DetectReport {
   int used_vertices = 0;            // vertices in the processed component
   bool used_largest_component = false;
   Eigen::VectorXd eigenvalues;      // of the area-1 mesh, ascending, the constant one first
+  MemoryEstimate memory;
   SpectrumInfo spectrum;
   int null_eigenvalues = 1;         // leading eigenvalues that are zero: 1 unless the Laplacian is disconnected
   std::vector<int> repeated;        // eigenvalue indices dropped as repeated

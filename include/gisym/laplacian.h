@@ -4,6 +4,8 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <utility>
+#include <vector>
 
 namespace gisym {
 
@@ -21,6 +23,16 @@ Eigen::VectorXd vertex_areas(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F)
 // Units: eigenvalues in 1 / length^2 (scale the mesh to area 1 first for scale-free values).
 void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho, bool geodesic,
                       Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A);
+
+// The kernel width h of belkin_laplacian(): hs times the mean edge length of F on V.
+double belkin_kernel_width(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs);
+
+// The vertices that interact with each vertex of `rows` in belkin_laplacian(): for rows[k],
+// result[k] holds every (j, d_ij) with Euclidean distance d_ij < radius (j = rows[k] included),
+// restricted with `geodesic` to vertices reached along the surface.
+std::vector<std::vector<std::pair<int, double>>> belkin_neighbours(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                                                   double radius, bool geodesic,
+                                                                   const std::vector<int>& rows);
 
 // Cotangent Laplacian (Pinkall-Polthier): K_ij = -(cot a_ij + cot b_ij) / 2, K_ii = -sum_j K_ij.
 // Outputs K (#V x #V, symmetric PSD on Delaunay-like meshes) and the lumped areas A (#V).
