@@ -1,8 +1,12 @@
 // gisym's command line: a thin layer over the library (see README.md for the formats and exit codes).
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <set>
 #include <new>
 #include <string>
 #include <vector>
@@ -29,11 +33,14 @@ struct UsageError {
 void print_help() {
   std::cout << "gisym " << GISYM_VERSION << ": global intrinsic symmetries of a surface mesh\n\n"
             << "usage: gisym detect MESH [-o DIR] [options]\n"
+            << "       gisym detect MESH MESH... | --list FILE [-o DIR] [options]   (batch)\n"
             << "       gisym eval MESH MAP... --truth PAIRS [--max-pairs N] [--json]\n"
             << "       gisym --help | --version\n\n"
             << "detect: finds the intrinsic symmetries of MESH (OFF, PLY, OBJ, STL) and writes, into DIR\n"
             << "(default: <mesh stem>.gisym/ in the current directory), symmetry-<k>.txt (k = 0 the best;\n"
-            << "line i = the image of vertex i) and report.json.\n\n"
+            << "line i = the image of vertex i) and report.json. Batch mode (several meshes, or --list FILE\n"
+            << "with one path a line): each mesh gets <stem>.gisym/, or DIR/<stem>/ with -o DIR; a failing mesh\n"
+            << "does not stop the others; one status line per mesh; the exit status is the worst one.\n\n"
             << "eval: geodesic error of each MAP (a symmetry-<k>.txt, or a directory: each of its maps) against\n"
             << "the ground-truth pairs 'i j' of PAIRS, in units of sqrt(area): mean, median, shares of pairs\n"
             << "within 0.025, 0.05, 0.10, 0.25, and the same for the identity map. --max-pairs N: at most N\n"
@@ -46,20 +53,79 @@ void print_help() {
     std::cout << head << " " << spec.help << " [" << spec.get(defaults) << "]\n";
   }
   std::cout << "  -o, --output DIR                output directory [<mesh stem>.gisym]\n"
+            << "  --list FILE                     also process the meshes listed in FILE (batch mode)\n"
             << "  --quiet                         no progress on stderr, no summary on stdout\n\n"
             << "exit status: 0 success (also when no symmetry is found), 2 usage error,\n"
-            << "3 unreadable or invalid input, 4 the computation failed\n";
+            << "3 unreadable or invalid input, 4 the computation failed (also: over --max-memory);\n"
+            << "batch mode: the worst status of its meshes\n";
+}
+
+// Prints the one-line error of the exception `failure` and returns its exit status.
+int report_failure(const std::exception_ptr& failure) {
+  try {
+    std::rethrow_exception(failure);
+  } catch (const UsageError& e) {
+    std::cerr << "gisym: error: " << e.message << "\n";
+    return kExitUsage;
+  } catch (const gisym::Error& e) {
+    std::cerr << "gisym: error: " << e.what() << "\n";
+    return e.kind() == gisym::ErrorKind::Input ? kExitInput : kExitComputation;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "gisym: error: out of memory\n";
+    return kExitComputation;
+  } catch (const std::exception& e) {
+    std::cerr << "gisym: error: " << e.what() << "\n";
+    return kExitComputation;
+  }
+}
+
+// The meshes of a --list file: one path a line; blank lines and lines starting with # skipped.
+std::vector<std::string> read_list(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw gisym::input_error(file, "cannot read the mesh list");
+  std::vector<std::string> meshes;
+  std::string line;
+  while (std::getline(in, line)) {
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    const size_t start = line.find_first_not_of(" \t");
+    if (start != std::string::npos && line[start] != '#') meshes.push_back(line.substr(start));
+  }
+  if (meshes.empty()) throw UsageError{"the list " + file + " names no mesh"};
+  return meshes;
+}
+
+// Runs one mesh and writes its outputs; returns the number of symmetries found.
+size_t detect_one(const std::string& mesh, const std::string& out_dir, const gisym::DetectOptions& options, bool quiet) {
+  gisym::Detector detector(options);
+  if (!quiet) detector.set_progress([](const std::string& m) { std::cerr << "gisym: " << m << std::endl; });
+  const gisym::DetectReport report = detector.run(mesh);
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  if (options.colored) gisym::read_mesh(mesh, V, F);  // the PLY shows the mesh as read
+  gisym::write_outputs(out_dir, report, options, V, F);
+  if (!quiet) {
+    std::cout << mesh << ": " << report.used_vertices << " vertices, d = " << report.signature.size() << ", "
+              << report.symmetries.size() << " symmetr" << (report.symmetries.size() == 1 ? "y" : "ies") << " found\n";
+    for (size_t k = 0; k < report.symmetries.size(); ++k) {
+      const auto& s = report.symmetries[k];
+      std::printf("  symmetry-%zu  %s  score %.4f  fixed %.1f%%  T(T(v))=v %.1f%%\n", k,
+                  gisym::to_string(s.signs).c_str(), s.score, 100 * s.fixed_share, 100 * s.involution_share);
+    }
+    std::cout << "outputs in " << out_dir << "/" << std::endl;
+  }
+  return report.symmetries.size();
 }
 
 int detect(const std::vector<std::string>& args) {
   gisym::DetectOptions options;
-  std::string mesh, out_dir;
+  std::vector<std::string> meshes;
+  std::string out_dir, list;
   bool quiet = false;
   for (size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
-    if (a == "-o" || a == "--output") {
-      if (k + 1 >= args.size()) throw UsageError{a + " needs a directory"};
-      out_dir = args[++k];
+    if (a == "-o" || a == "--output" || a == "--list") {
+      if (k + 1 >= args.size()) throw UsageError{a + (a == "--list" ? " needs a file" : " needs a directory")};
+      (a == "--list" ? list : out_dir) = args[++k];
       continue;
     }
     if (a == "--quiet") {
@@ -86,30 +152,42 @@ int detect(const std::vector<std::string>& args) {
       }
       continue;
     }
-    if (!mesh.empty()) throw UsageError{"one mesh at a time: got '" + mesh + "' and '" + a + "'"};
-    mesh = a;
+    meshes.push_back(a);
   }
-  if (mesh.empty()) throw UsageError{"detect needs a MESH (usage: gisym detect MESH [-o DIR] [options])"};
-  if (out_dir.empty()) out_dir = std::filesystem::path(mesh).stem().string() + ".gisym";
+  if (!list.empty()) {
+    const std::vector<std::string> listed = read_list(list);
+    meshes.insert(meshes.end(), listed.begin(), listed.end());
+  }
+  if (meshes.empty()) throw UsageError{"detect needs a MESH (usage: gisym detect MESH [-o DIR] [options])"};
+  namespace fs = std::filesystem;
+  if (meshes.size() == 1 && list.empty()) {
+    detect_one(meshes[0], out_dir.empty() ? fs::path(meshes[0]).stem().string() + ".gisym" : out_dir, options, quiet);
+    return kExitOk;
+  }
 
-  gisym::Detector detector(options);
-  if (!quiet) detector.set_progress([](const std::string& m) { std::cerr << "gisym: " << m << std::endl; });
-  const gisym::DetectReport report = detector.run(mesh);
-  Eigen::MatrixXd V;
-  Eigen::MatrixXi F;
-  if (options.colored) gisym::read_mesh(mesh, V, F);  // the PLY shows the mesh as read
-  gisym::write_outputs(out_dir, report, options, V, F);
-  if (!quiet) {
-    std::cout << mesh << ": " << report.used_vertices << " vertices, d = " << report.signature.size() << ", "
-              << report.symmetries.size() << " symmetr" << (report.symmetries.size() == 1 ? "y" : "ies") << " found\n";
-    for (size_t k = 0; k < report.symmetries.size(); ++k) {
-      const auto& s = report.symmetries[k];
-      std::printf("  symmetry-%zu  %s  score %.4f  fixed %.1f%%  T(T(v))=v %.1f%%\n", k,
-                  gisym::to_string(s.signs).c_str(), s.score, 100 * s.fixed_share, 100 * s.involution_share);
+  // Batch: every mesh gets its own directory, <stem>.gisym or DIR/<stem> (-2, -3, ... appended
+  // to a stem seen before); a failure is reported and the batch goes on; the worst status wins.
+  std::set<std::string> used;
+  int worst = kExitOk;
+  size_t failed = 0;
+  for (const std::string& mesh : meshes) {
+    const std::string base = fs::path(mesh).stem().string();
+    std::string stem = base;
+    for (int n = 2; !used.insert(stem).second; ++n) stem = base + "-" + std::to_string(n);
+    const std::string dir = out_dir.empty() ? stem + ".gisym" : (fs::path(out_dir) / stem).string();
+    try {
+      const size_t found = detect_one(mesh, dir, options, quiet);
+      std::cout << "ok      " << mesh << " -> " << dir << "/ (" << found << " symmetr" << (found == 1 ? "y" : "ies") << ")"
+                << std::endl;
+    } catch (...) {
+      const int status = report_failure(std::current_exception());
+      std::cout << "failed  " << mesh << " (exit " << status << ")" << std::endl;
+      worst = std::max(worst, status);
+      ++failed;
     }
-    std::cout << "outputs in " << out_dir << "/\n";
   }
-  return kExitOk;
+  std::cout << meshes.size() - failed << " of " << meshes.size() << " meshes done, " << failed << " failed" << std::endl;
+  return worst;
 }
 
 // The maps of `gisym eval`: MAP itself, or the symmetry-<k>.txt files of the directory MAP by k.
@@ -211,17 +289,7 @@ int main(int argc, char** argv) {
       return args[0] == "detect" ? detect(rest) : eval(rest);
     }
     throw UsageError{"unknown command '" + args[0] + "' (see gisym --help)"};
-  } catch (const UsageError& e) {
-    std::cerr << "gisym: error: " << e.message << "\n";
-    return kExitUsage;
-  } catch (const gisym::Error& e) {
-    std::cerr << "gisym: error: " << e.what() << "\n";
-    return e.kind() == gisym::ErrorKind::Input ? kExitInput : kExitComputation;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "gisym: error: out of memory\n";
-    return kExitComputation;
-  } catch (const std::exception& e) {
-    std::cerr << "gisym: error: " << e.what() << "\n";
-    return kExitComputation;
+  } catch (...) {
+    return report_failure(std::current_exception());
   }
 }

@@ -1,0 +1,168 @@
+"""Batch mode (several meshes, --list) and --max-memory."""
+import json
+import os
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+import shapes
+from gisym_io import REPO, child_env, run_gisym, validate_outputs
+from meshfiles import write_off, write_ply_binary
+
+
+@pytest.fixture(scope="module")
+def egg():
+    return shapes.two_symmetries(subdivisions=3)
+
+
+@pytest.fixture
+def inputs(tmp_path, egg):
+    src = tmp_path / "src"
+    (src / "other").mkdir(parents=True)
+    write_off(src / "egg.off", egg.V, egg.F)
+    write_off(src / "other" / "egg.off", egg.V, egg.F)  # same stem
+    write_ply_binary(src / "egg2.ply", egg.V, egg.F)
+    (src / "broken.off").write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")
+    work = tmp_path / "work"
+    work.mkdir()
+    return src, work
+
+
+def stderr_lines(res):
+    return [l for l in res.stderr.splitlines() if l.strip()]
+
+
+def test_batch_goes_on_past_a_failure(gisym_bin, inputs, egg):
+    src, work = inputs
+    res = run_gisym(["detect", src / "egg.off", src / "broken.off", src / "egg2.ply", "--quiet"], cwd=work, timeout=300)
+    assert res.returncode == 3, res.stderr
+    lines = res.stdout.splitlines()
+    assert len(lines) == 4, res.stdout
+    assert re.fullmatch(r"ok +%s -> egg\.gisym/ \(\d+ symmetr(y|ies)\)" % re.escape(str(src / "egg.off")), lines[0])
+    assert lines[1] == "failed  %s (exit 3)" % (src / "broken.off")
+    assert lines[2].startswith("ok      %s -> egg2.gisym/" % (src / "egg2.ply"))
+    assert lines[3] == "2 of 3 meshes done, 1 failed"
+    errors = stderr_lines(res)
+    assert errors == ["gisym: error: %s: face 0 refers to vertex 7, which does not exist" % (src / "broken.off")]
+    assert sorted(p.name for p in work.iterdir()) == ["egg.gisym", "egg2.gisym"]
+    a = validate_outputs(work / "egg.gisym", egg.n_vertices)
+    b = validate_outputs(work / "egg2.gisym", egg.n_vertices)
+    assert a.maps and len(a.maps) == len(b.maps)
+
+
+def test_batch_output_dirs_with_o_and_repeated_stems(gisym_bin, inputs, egg):
+    src, work = inputs
+    out = work / "results"
+    res = run_gisym(["detect", src / "egg.off", src / "other" / "egg.off", "-o", out, "--quiet"], cwd=work, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["egg", "egg-2"]
+    first, second = (validate_outputs(out / d, egg.n_vertices) for d in ("egg", "egg-2"))
+    assert first.report["mesh"]["path"] == str(src / "egg.off")
+    assert second.report["mesh"]["path"] == str(src / "other" / "egg.off")
+    assert all(np.array_equal(m, n) for m, n in zip(first.maps, second.maps))
+    assert res.stdout.splitlines()[-1] == "2 of 2 meshes done, 0 failed"
+
+
+def test_list_file(gisym_bin, inputs, egg):
+    src, work = inputs
+    listing = work / "meshes.txt"
+    listing.write_text("# meshes to process\n%s\n\n   %s  \n" % (src / "egg.off", src / "egg2.ply"))
+    res = run_gisym(["detect", "--list", listing, "-o", work / "out", "--quiet"], cwd=work, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert sorted(p.name for p in (work / "out").iterdir()) == ["egg", "egg2"]
+    assert len(res.stdout.splitlines()) == 3
+
+
+def test_list_file_errors(gisym_bin, inputs):
+    src, work = inputs
+    res = run_gisym(["detect", "--list", work / "nope.txt"], cwd=work)
+    assert res.returncode == 3
+    assert stderr_lines(res) == ["gisym: error: %s: cannot read the mesh list" % (work / "nope.txt")]
+    (work / "empty.txt").write_text("# nothing\n\n")
+    res = run_gisym(["detect", "--list", work / "empty.txt"], cwd=work)
+    assert res.returncode == 2
+    assert stderr_lines(res) == ["gisym: error: the list %s names no mesh" % (work / "empty.txt")]
+    assert sorted(p.name for p in work.iterdir()) == ["empty.txt"]
+
+
+def test_batch_exit_status_is_the_worst(gisym_bin, inputs):
+    src, work = inputs
+    res = run_gisym(["detect", src / "missing.off", src / "egg.off", "--max-memory", "1M", "--quiet"], cwd=work)
+    assert res.returncode == 4, res.stderr
+    assert [l.split()[0] for l in res.stdout.splitlines()[:2]] == ["failed", "failed"]
+    assert "(exit 3)" in res.stdout.splitlines()[0] and "(exit 4)" in res.stdout.splitlines()[1]
+    assert list(work.iterdir()) == []
+
+
+# --------------------------------------------------------------------------- --max-memory
+
+
+def test_tiny_max_memory_refuses_early(gisym_bin, inputs):
+    src, work = inputs
+    res = run_gisym(["detect", src / "egg.off", "-o", work / "out", "--max-memory", "1M"], cwd=work)
+    assert res.returncode == 4, res.stderr
+    lines = stderr_lines(res)
+    assert len(lines) == 1, res.stderr
+    assert re.fullmatch(r"gisym: error: %s: needs an estimated [0-9.]+ MiB of memory, more than --max-memory 1 MiB"
+                        % re.escape(str(src / "egg.off")), lines[0]), lines[0]
+    assert res.stdout == ""
+    assert list(work.iterdir()) == [], "a refused run wrote output"
+
+
+def machine_default():
+    limit = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    try:
+        with open("/sys/fs/cgroup/memory.max") as fh:
+            cgroup = fh.read().strip()
+        if cgroup.isdigit() and 0 < int(cgroup) < limit:
+            limit = int(cgroup)
+    except OSError:
+        pass
+    return limit // 5 * 4
+
+
+@pytest.mark.parametrize("value,expected", [(None, None), ("8G", 8 << 30), ("1.5G", 3 << 29),
+                                            ("500M", 500 << 20), ("123456", 123456), ("64MiB", 64 << 20)])
+def test_max_memory_is_recorded(gisym_bin, inputs, value, expected):
+    src, work = inputs
+    args = ["detect", src / "egg.off", "-o", work / "out", "--quiet"] + ([] if value is None else ["--max-memory", value])
+    res = run_gisym(args, cwd=work, timeout=300)
+    if expected is not None and expected < 20 << 20:
+        assert res.returncode == 4  # too little for any mesh
+        return
+    assert res.returncode == 0, res.stderr
+    report = json.loads((work / "out" / "report.json").read_text())
+    assert report["options"]["max-memory"] == (machine_default() if value is None else expected)
+    assert report["memory"]["limit"] == report["options"]["max-memory"]
+    assert 0 < report["memory"]["estimate"] < report["memory"]["limit"]
+
+
+@pytest.mark.parametrize("value", ["8X", "0", "-1G", "G", "1.5.5G", "nan"])
+def test_bad_max_memory_is_a_usage_error(gisym_bin, inputs, value):
+    src, work = inputs
+    res = run_gisym(["detect", src / "egg.off", "--max-memory", value], cwd=work)
+    assert res.returncode == 2
+    assert stderr_lines(res) == ["gisym: error: --max-memory: expected a size such as 500M, 8G or 1.5G "
+                                 "(K, M, G, T: powers of 1024), got '%s'" % value]
+
+
+def test_help_shows_the_default(gisym_bin):
+    res = run_gisym(["--help"])
+    line = [l for l in res.stdout.splitlines() if l.lstrip().startswith("--max-memory")]
+    assert line and line[0].endswith("[%d]" % machine_default()), line
+
+
+def test_estimate_is_close_to_the_measured_peak(gisym_bin, tmp_path):
+    """The model against the peak resident memory that GNU time measures (a 2.5k-vertex mesh,
+    both Laplacians; README.md, "Resource limits", gives the ratios on 5k and 60k meshes)."""
+    for lap in ("belkin", "cotan"):
+        out = tmp_path / lap
+        res = subprocess.run(["/usr/bin/time", "-f", "%M", str(gisym_bin), "detect", str(REPO / "examples" / "bent_body.off"),
+                              "-o", str(out), "--quiet", "--laplacian", lap], env=child_env(), capture_output=True, text=True)
+        assert res.returncode == 0, res.stderr
+        measured = int(res.stderr.split()[-1]) * 1024
+        estimate = json.loads((out / "report.json").read_text())["memory"]["estimate"]
+        assert 0.6 < estimate / measured < 2.0, "%s: estimate %.1f MiB, measured %.1f MiB" % (
+            lap, estimate / 2**20, measured / 2**20)
