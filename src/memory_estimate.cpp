@@ -25,8 +25,9 @@ MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
     double reached = 0;
     for (const auto& row : belkin_neighbours(V, F, rho * h, geodesic, rows)) reached += static_cast<double>(row.size());
     e.laplacian_nonzeros = reached * n / static_cast<double>(rows.size());
-    // Neighbour lists (16 bytes an entry), triplets (16), and setFromTriplets' two copies (12 each).
-    e.assembly = 56 * e.laplacian_nonzeros;
+    // Neighbour lists (16 bytes an entry, and the slack of vectors grown by doubling: 20),
+    // triplets (16), and setFromTriplets' two copies (12 each).
+    e.assembly = 60 * e.laplacian_nonzeros;
   } else {
     e.laplacian_nonzeros = n + 6 * faces;  // each edge twice, each twice in the triplets: duplicates summed
     e.assembly = 12 * 16 * faces + 24 * e.laplacian_nonzeros;
