@@ -7,7 +7,6 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "gisym/error.h"
@@ -89,26 +88,24 @@ class SoupImporter : public IO::BaseImporter {
   void add_texture_information(int, std::string) override {}
 };
 
-// OpenMesh reports problems on its own error streams; gisym reports them itself, in one line.
+// OpenMesh reports problems on its own streams; gisym reports them itself, in one line. (Muted by
+// disabling them: OpenMesh's disconnect() leaks the target that connect() allocated.)
 class SilenceOpenMesh {
  public:
   SilenceOpenMesh() {
-    omerr().disconnect(std::cerr);
-    omlog().disconnect(std::cerr);
-    omout().disconnect(std::cout);
-    omerr().connect(sink_);
-    omlog().connect(sink_);
+    for (int k = 0; k < 3; ++k) {
+      was_enabled_[k] = streams_[k]->is_enabled();
+      streams_[k]->disable();
+    }
   }
   ~SilenceOpenMesh() {
-    omerr().disconnect(sink_);
-    omlog().disconnect(sink_);
-    omerr().connect(std::cerr);
-    omlog().connect(std::cerr);
-    omout().connect(std::cout);
+    for (int k = 0; k < 3; ++k)
+      if (was_enabled_[k]) streams_[k]->enable();
   }
 
  private:
-  std::ostringstream sink_;
+  mostream* const streams_[3] = {&omerr(), &omlog(), &omout()};
+  bool was_enabled_[3] = {};
 };
 
 }  // namespace
