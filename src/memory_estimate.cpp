@@ -29,8 +29,9 @@ MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
     // triplets (16), and setFromTriplets' two copies (12 each).
     e.assembly = 60 * e.laplacian_nonzeros;
   } else {
-    e.laplacian_nonzeros = n + 6 * faces;  // each edge twice, each twice in the triplets: duplicates summed
-    e.assembly = 12 * 16 * faces + 24 * e.laplacian_nonzeros;
+    e.laplacian_nonzeros = n + 3 * faces;  // the diagonal and each of the ~3F/2 edges twice
+    // 12 triplets a face (16 bytes each), setFromTriplets' copy of them all (12) and the result (12).
+    e.assembly = 12 * (16 + 12) * faces + 12 * e.laplacian_nonzeros;
   }
   const double row = std::max(1.0, e.laplacian_nonzeros / n);
   e.factor_nonzeros = std::min(n * (n + 1) / 2, 0.25 * e.laplacian_nonzeros * std::max(1.0, std::log2(M_PI * n / row)));
