@@ -74,9 +74,9 @@ class Lines {
   long long number_ = 0;
 };
 
-void check_vertex(const std::string& path, long long index, const std::vector<std::string_view>& t, size_t first,
-                  long long line) {
-  for (size_t c = first; c < first + 3; ++c) {
+// The first three values of an OFF vertex line: numbers, and finite.
+void check_vertex(const std::string& path, long long index, const std::vector<std::string_view>& t, long long line) {
+  for (size_t c = 0; c < 3; ++c) {
     double x = 0;
     if (!whole_real(t[c], x))
       throw input_error(path, "line " + std::to_string(line) + ": '" + shown(t[c]) + "' is not a coordinate");
@@ -174,7 +174,7 @@ void check_off_file(const std::string& path, std::uintmax_t file_size) {
     if (t.size() < vertex_values)
       throw input_error(path, "line " + std::to_string(lines.number()) + ": vertex " + std::to_string(v) + " has " +
                                   std::to_string(t.size()) + " values, expected " + std::to_string(vertex_values));
-    check_vertex(path, v, t, 0, lines.number());
+    check_vertex(path, v, t, lines.number());
   }
   for (long long f = 0; f < nf; ++f) {
     if (!next("a face"))
