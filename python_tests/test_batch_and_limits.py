@@ -55,8 +55,7 @@ def test_batch_goes_on_past_a_failure(gisym_bin, inputs, egg):
 def test_batch_output_dirs_with_o_and_repeated_stems(gisym_bin, inputs, egg):
     src, work = inputs
     out = work / "results"
-    # Exact refinement search: FLANN's randomised kd-trees are shuffled from std::random_device.
-    res = run_gisym(["detect", src / "egg.off", src / "other" / "egg.off", "-o", out, "--quiet", "--refine-checks", "0"],
+    res = run_gisym(["detect", src / "egg.off", src / "other" / "egg.off", "-o", out, "--quiet"],
                     cwd=work, timeout=300)
     assert res.returncode == 0, res.stderr
     assert sorted(p.name for p in out.iterdir()) == ["egg", "egg-2"]

@@ -112,11 +112,6 @@ def quads_from_triangles(F):
     return polys
 
 
-# FLANN's randomised kd-trees (the refinement's approximate search) are shuffled from
-# std::random_device: exact search keeps two runs comparable.
-EXACT = ["--refine-checks", "0"]
-
-
 def test_polygon_faces_are_fan_triangulated(tmp_path, egg):
     polys = quads_from_triangles(egg.F)
     quads = sum(len(p) == 4 for p in polys)
@@ -126,13 +121,13 @@ def test_polygon_faces_are_fan_triangulated(tmp_path, egg):
         fh.write("OFF\n%d %d 0\n" % (egg.n_vertices, len(polys)))
         fh.writelines("%.17g %.17g %.17g\n" % tuple(p) for p in egg.V)
         fh.writelines("%d %s\n" % (len(p), " ".join(map(str, p))) for p in polys)
-    res = run_gisym(["detect", tmp_path / "quads.off", "-o", tmp_path / "quads", "--quiet"] + EXACT, timeout=300)
+    res = run_gisym(["detect", tmp_path / "quads.off", "-o", tmp_path / "quads", "--quiet"], timeout=300)
     assert res.returncode == 0, res.stderr
     quad_out = validate_outputs(tmp_path / "quads", egg.n_vertices, len(fan))
     assert quad_out.report["mesh"]["polygon_faces"] == quads
     assert "%d polygon faces were fan-triangulated" % quads in quad_out.report["notes"]
     # The same triangles, written as triangles in the same order, give the same maps.
-    tri_out = detect(tmp_path, egg.V, fan, name="triangles.off", args=EXACT)
+    tri_out = detect(tmp_path, egg.V, fan, name="triangles.off")
     assert quad_out.maps and len(quad_out.maps) == len(tri_out.maps)
     for q, t in zip(quad_out.maps, tri_out.maps):
         assert np.array_equal(q, t)
