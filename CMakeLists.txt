@@ -29,6 +29,7 @@ add_library(gisym SHARED
   src/edge_graph.cpp
   src/laplacian.cpp
   src/laplace_spectrum.cpp
+  src/refine_spectrum.cpp
   src/restricted_signature.cpp
   src/nearest_neighbors.cpp
   src/sign_sequence.cpp

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
 #include "gisym/correspondence.h"
 #include "gisym/error.h"
@@ -25,6 +27,29 @@ class StageTimer {
   std::vector<std::pair<std::string, double>>& timings_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
+
+// --export-matrices: K (lower triangle, symmetric) and M = diag(A) as Matrix Market files.
+void export_matrices(const std::string& dir, const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& A) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  auto write = [&](const std::string& name, const Eigen::SparseMatrix<double>& S) {
+    const std::string path = (std::filesystem::path(dir) / name).string();
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw computation_error("export-matrices", "cannot write " + path);
+    const Eigen::SparseMatrix<double> lower = S.triangularView<Eigen::Lower>();
+    std::fprintf(f, "%%%%MatrixMarket matrix coordinate real symmetric\n%ld %ld %ld\n", static_cast<long>(S.rows()),
+                 static_cast<long>(S.cols()), static_cast<long>(lower.nonZeros()));
+    for (Eigen::Index c = 0; c < lower.outerSize(); ++c)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it)
+        std::fprintf(f, "%ld %ld %.17g\n", static_cast<long>(it.row() + 1), static_cast<long>(it.col() + 1), it.value());
+    if (std::fclose(f) != 0) throw computation_error("export-matrices", "cannot write " + path);
+  };
+  write("K.mtx", K);
+  Eigen::SparseMatrix<double> M(A.size(), A.size());
+  M.setIdentity();
+  M.diagonal() = A;
+  write("M.mtx", M);
+}
 
 }  // namespace
 
@@ -95,13 +120,19 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     belkin_laplacian(V, F, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, K, A);
   else
     cotan_laplacian(V, F, K, A);
+  if (!o.export_matrices.empty()) export_matrices(o.export_matrices, K, A);
   timer.done("laplacian");
 
   // 3. Spectrum: more eigenpairs while fewer than d non-repeated ones are found.
   Eigen::MatrixXd evecs;
+  const bool preconditioned = o.laplacian == LaplacianKind::Belkin && o.belkin_preconditioned;
   for (;;) {
     progress("eigensolve: " + std::to_string(count) + " eigenpairs");
-    laplace_spectrum(K, A, count, o.shift, report.eigenvalues, evecs, &report.spectrum);
+    if (preconditioned) {
+      belkin_spectrum(V, F, K, A, o.belkin_hs, count, o.shift, report.eigenvalues, evecs, &report.spectrum);
+    } else {
+      laplace_spectrum(K, A, count, o.shift, report.eigenvalues, evecs, &report.spectrum);
+    }
     report.signature = non_repeated_eigenvalues(report.eigenvalues, o.repeat_tolerance, o.dims, &report.repeated);
     if (static_cast<int>(report.signature.size()) >= o.dims || count >= std::min(n - 1, o.max_eigenpairs)) break;
     count = std::min({count + o.dims, n - 1, o.max_eigenpairs});

@@ -31,14 +31,16 @@ void EdgeGraph::within(int source, double radius, std::vector<std::pair<int, dou
   reached.clear();
   if (scratch_.size() != offsets_.size() - 1)
     scratch_.assign(offsets_.size() - 1, std::numeric_limits<double>::infinity());
-  std::vector<int> touched{source};
+  // The heap's storage is kept between calls: one search per vertex must not allocate.
   using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  std::vector<Item>& heap = heap_;
+  heap.clear();
   scratch_[static_cast<size_t>(source)] = 0;
-  heap.emplace(0.0, source);
+  heap.emplace_back(0.0, source);
   while (!heap.empty()) {
-    const auto [d, u] = heap.top();
-    heap.pop();
+    std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+    const auto [d, u] = heap.back();
+    heap.pop_back();
     if (d > scratch_[static_cast<size_t>(u)]) continue;
     reached.emplace_back(u, d);
     for (int k = offsets_[static_cast<size_t>(u)]; k < offsets_[static_cast<size_t>(u) + 1]; ++k) {
@@ -46,12 +48,13 @@ void EdgeGraph::within(int source, double radius, std::vector<std::pair<int, dou
       const double nd = d + lengths_[static_cast<size_t>(k)];
       double& t = scratch_[static_cast<size_t>(v)];
       if (nd >= radius || nd >= t) continue;
-      if (std::isinf(t)) touched.push_back(v);
       t = nd;
-      heap.emplace(nd, v);
+      heap.emplace_back(nd, v);
+      std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
     }
   }
-  for (const int v : touched) scratch_[static_cast<size_t>(v)] = std::numeric_limits<double>::infinity();
+  // Every vertex given a tentative distance was settled (distances below radius), hence is in reached.
+  for (const auto& [v, d] : reached) scratch_[static_cast<size_t>(v)] = std::numeric_limits<double>::infinity();
 }
 
 Eigen::VectorXd EdgeGraph::distances(int source) const {

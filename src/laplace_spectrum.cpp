@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "gisym/error.h"
+#include "eigenpairs.h"
 
 namespace gisym {
 namespace {
@@ -40,6 +41,32 @@ class ShiftInvertOperator {
 
 }  // namespace
 
+double sorted_eigenpairs(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& A, const Eigen::VectorXd& lambda,
+                         const Eigen::MatrixXd& phi, Eigen::VectorXd& evals, Eigen::MatrixXd& evecs) {
+  const Eigen::Index count = lambda.size();
+  std::vector<int> order(static_cast<size_t>(count));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return lambda[a] < lambda[b]; });
+  evals.resize(count);
+  evecs.resize(phi.rows(), count);
+  for (Eigen::Index k = 0; k < count; ++k) {
+    evals[k] = lambda[order[static_cast<size_t>(k)]];
+    Eigen::VectorXd v = phi.col(order[static_cast<size_t>(k)]);
+    Eigen::Index arg;
+    v.cwiseAbs().maxCoeff(&arg);  // first index of the largest magnitude
+    if (v[arg] < 0) v = -v;
+    evecs.col(k) = v;
+  }
+  const Eigen::MatrixXd Kphi = symmetric_product(K, evecs);
+  double max_residual = 0;
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const Eigen::VectorXd Mv = A.cwiseProduct(evecs.col(k));
+    const double residual = (Kphi.col(k) - evals[k] * Mv).norm() / ((std::abs(evals[k]) + 1.0) * Mv.norm());
+    max_residual = std::max(max_residual, residual);
+  }
+  return max_residual;
+}
+
 void laplace_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& A, int count, double shift,
                       Eigen::VectorXd& evals, Eigen::MatrixXd& evecs, SpectrumInfo* info) {
   const Eigen::Index n = K.rows();
@@ -57,28 +84,9 @@ void laplace_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorX
   if (eigs.info() != Spectra::CompInfo::Successful)
     throw computation_error("eigensolve", "Spectra did not converge for " + std::to_string(count) + " eigenpairs");
 
-  const Eigen::VectorXd nu = eigs.eigenvalues();
-  const Eigen::MatrixXd y = eigs.eigenvectors();
-  std::vector<int> order(static_cast<size_t>(count));
-  std::iota(order.begin(), order.end(), 0);
-  Eigen::VectorXd lambda = (1.0 / nu.array()).matrix() + Eigen::VectorXd::Constant(count, shift);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return lambda[a] < lambda[b]; });
-
-  evals.resize(count);
-  evecs.resize(n, count);
-  const Eigen::VectorXd inv_sqrt_mass = A.cwiseSqrt().cwiseInverse();
-  double max_residual = 0;
-  for (int k = 0; k < count; ++k) {
-    evals[k] = lambda[order[k]];
-    Eigen::VectorXd phi = inv_sqrt_mass.cwiseProduct(y.col(order[k]));
-    Eigen::Index arg;
-    phi.cwiseAbs().maxCoeff(&arg);  // first index of the largest magnitude
-    if (phi[arg] < 0) phi = -phi;
-    const Eigen::VectorXd Mphi = A.cwiseProduct(phi);
-    const double residual = (K * phi - evals[k] * Mphi).norm() / ((std::abs(evals[k]) + 1.0) * Mphi.norm());
-    max_residual = std::max(max_residual, residual);
-    evecs.col(k) = phi;
-  }
+  const Eigen::VectorXd lambda = (1.0 / eigs.eigenvalues().array()).matrix() + Eigen::VectorXd::Constant(count, shift);
+  const double max_residual =
+      sorted_eigenpairs(K, A, lambda, A.cwiseSqrt().cwiseInverse().asDiagonal() * eigs.eigenvectors(), evals, evecs);
   if (info) {
     info->iterations = static_cast<int>(eigs.num_iterations());
     info->operations = static_cast<int>(eigs.num_operations());

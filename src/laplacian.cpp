@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -62,27 +63,60 @@ void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double
   A = vertex_areas(V, F);
   const double h = belkin_kernel_width(V, F, hs);
   const double scale = 4.0 / (M_PI * h * h * h * h);
-  std::vector<int> all(static_cast<size_t>(V.rows()));
-  std::iota(all.begin(), all.end(), 0);
-  const auto neighbours = belkin_neighbours(V, F, rho * h, geodesic, all);
 
-  std::vector<Eigen::Triplet<double>> triplets;
-  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(V.rows());
-  for (Eigen::Index i = 0; i < V.rows(); ++i) {
-    if (A[i] == 0) continue;  // an unreferenced vertex has no area and no interaction
-    for (const auto& [j, d] : neighbours[static_cast<size_t>(i)]) {
-      if (j <= i || A[j] == 0) continue;
-      const double d2 = d * d;
-      const double w = std::exp(-d2 / (h * h)) * scale * A[i] * A[j];
-      triplets.emplace_back(static_cast<int>(i), j, -w);
-      triplets.emplace_back(j, static_cast<int>(i), -w);
+  // The upper triangle (j > i), row by row straight into compressed storage: no triplets, no
+  // per-vertex neighbour lists (at a million vertices those cost gigabytes). Row i's search alone
+  // decides the pair (i, j > i); the diagonal (its row's first entry) is filled in at the end.
+  const Eigen::Index n = V.rows();
+  std::vector<int> offsets{0}, columns;
+  std::vector<double> values;
+  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n);
+  std::vector<std::pair<int, double>> row;  // (j, d_ij) for j > i, d_ij < rho * h
+  auto add_row = [&](Eigen::Index i) {
+    std::sort(row.begin(), row.end());
+    columns.push_back(static_cast<int>(i));
+    values.push_back(0.0);
+    for (const auto& [j, d] : row) {
+      if (A[i] == 0 || A[j] == 0) continue;  // an unreferenced vertex has no area and no interaction
+      const double w = std::exp(-d * d / (h * h)) * scale * (A[i] * A[j]);
+      columns.push_back(j);
+      values.push_back(-w);
       diagonal[i] += w;
       diagonal[j] += w;
     }
+    offsets.push_back(static_cast<int>(columns.size()));
+  };
+  if (geodesic) {
+    // Neighbours reached along the surface; the kernel still uses their Euclidean distance,
+    // which within a few h is the geodesic one (edge paths zig-zag: they exceed it by up to
+    // about 15%, hence the slack in the search radius).
+    const EdgeGraph graph(V, F);
+    std::vector<std::pair<int, double>> reached;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      graph.within(static_cast<int>(i), 1.25 * rho * h, reached);
+      row.clear();
+      for (const auto& [j, path] : reached) {
+        if (j <= i) continue;
+        const double d = (V.row(i) - V.row(j)).norm();
+        if (d < rho * h) row.emplace_back(j, d);
+      }
+      add_row(i);
+    }
+  } else {
+    const RowMatrix points = V;
+    std::vector<std::vector<int>> close;
+    NearestNeighbors(points).within(points, rho * h, close);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      row.clear();
+      for (const int j : close[static_cast<size_t>(i)])
+        if (j > i) row.emplace_back(j, (V.row(i) - V.row(j)).norm());
+      add_row(i);
+    }
   }
-  for (Eigen::Index i = 0; i < V.rows(); ++i) triplets.emplace_back(static_cast<int>(i), static_cast<int>(i), diagonal[i]);
-  K.resize(V.rows(), V.rows());
-  K.setFromTriplets(triplets.begin(), triplets.end());
+  for (Eigen::Index i = 0; i < n; ++i) values[static_cast<size_t>(offsets[static_cast<size_t>(i)])] = diagonal[i];
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> upper(
+      n, n, static_cast<Eigen::Index>(values.size()), offsets.data(), columns.data(), values.data());
+  K = upper.selfadjointView<Eigen::Upper>();
 }
 
 void cotan_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::SparseMatrix<double>& K,

@@ -92,6 +92,14 @@ const std::vector<OptionSpec>& detect_option_specs() {
                    else if (v == "euclidean") o.belkin_geodesic = false;
                    else throw std::invalid_argument("expected geodesic or euclidean, got '" + v + "'");
                  }},
+      OptionSpec{"belkin-eigensolver", "preconditioned|direct",
+                 "Belkin-Sun-Wang eigensolver: LOBPCG preconditioned by the cotangent Laplacian, or a direct factorisation",
+                 [](const DetectOptions& o) { return std::string(o.belkin_preconditioned ? "preconditioned" : "direct"); },
+                 [](DetectOptions& o, const std::string& v) {
+                   if (v == "preconditioned") o.belkin_preconditioned = true;
+                   else if (v == "direct") o.belkin_preconditioned = false;
+                   else throw std::invalid_argument("expected preconditioned or direct, got '" + v + "'");
+                 }},
       GISYM_INT("eigenpairs", eigenpairs, 2, 100000, "eigenpairs computed first (more while fewer than d are non-repeated)"),
       GISYM_INT("max-eigenpairs", max_eigenpairs, 2, 100000, "most eigenpairs computed while looking for d non-repeated ones"),
       GISYM_INT("dims", dims, 1, 200, "d: non-repeated eigenvalues in the restricted signature"),
@@ -103,6 +111,12 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_INT("distortion-targets", distortion_targets, 1, 10000000, "target vertices of the reported geodesic distortion"),
       GISYM_FLAG("colored", colored,
                  "also write symmetry-<k>.ply, the mesh coloured so that each vertex and its image share a colour"),
+      OptionSpec{"export-matrices", "DIR", "debugging: write K and M of the area-1 mesh to DIR/K.mtx, DIR/M.mtx (Matrix Market)",
+                 [](const DetectOptions& o) { return o.export_matrices; },
+                 [](DetectOptions& o, const std::string& v) {
+                   if (v.empty()) throw std::invalid_argument("expected a directory");
+                   o.export_matrices = v;
+                 }},
       GISYM_FLAG("largest-component", largest_component,
                  "process the largest connected component; other vertices map to themselves"),
       OptionSpec{"max-memory", "SIZE",

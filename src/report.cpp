@@ -141,7 +141,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
   bool first = true;
   for (const auto& spec : detect_option_specs()) {
     const std::string v = spec.get(options);
-    const bool is_text = spec.value_name.find('|') != std::string::npos;
+    const bool is_text = spec.value_name.find('|') != std::string::npos || spec.value_name == "DIR";
     j << (first ? "" : ", ") << quote(spec.name) << ": " << (is_text ? quote(v) : v);
     first = false;
   }
@@ -152,7 +152,8 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     << ", \"factor_nonzeros\": " << num(std::round(r.memory.factor_nonzeros)) << ", \"assembly\": " << num(std::round(r.memory.assembly))
     << ", \"solve\": " << num(std::round(r.memory.solve)) << "},\n";
   j << "  \"eigensolver\": {\"iterations\": " << r.spectrum.iterations << ", \"operations\": " << r.spectrum.operations
-    << ", \"max_residual\": " << num(r.spectrum.max_residual) << "},\n";
+    << ", \"max_residual\": " << num(r.spectrum.max_residual)
+    << ", \"max_error_estimate\": " << num(r.spectrum.max_error_estimate) << "},\n";
   j << "  \"repeated\": " << ints(r.repeated) << ",\n";
   j << "  \"signature\": " << ints(r.signature) << ",\n";
   j << "  \"eigenfunctions\": " << array(r.detection.eigenfunctions, [&](const EigenfunctionTest& t) {

@@ -73,7 +73,11 @@ void test_sphere_spectrum(const std::string& name,
   Eigen::VectorXd evals;
   Eigen::MatrixXd evecs;
   gisym::SpectrumInfo info;
-  gisym::laplace_spectrum(K, A, 16, -1e-2, evals, evecs, &info);
+  // 20 computed, 16 checked: Lanczos resolves an exactly repeated eigenvalue only through
+  // roundoff, so the last cluster of those asked for (here 12, x7) may come back incomplete.
+  gisym::laplace_spectrum(K, A, 20, -1e-2, evals, evecs, &info);
+  evecs.conservativeResize(Eigen::NoChange, 16);
+  evals.conservativeResize(16);
   double worst = std::abs(evals[0]);
   int k = 1;
   for (int l = 1; l <= 3; ++l)
@@ -89,6 +93,41 @@ void test_sphere_spectrum(const std::string& name,
   check(kept.empty() && dropped.size() == 14,
         name + ": every sphere eigenvalue is repeated (" + std::to_string(dropped.size()) + " dropped, " +
             std::to_string(kept.size()) + " kept)");
+}
+
+// The preconditioned Belkin-Sun-Wang eigensolver against the direct one on an ellipsoid (distinct
+// axes: mostly non-repeated eigenvalues), at the detector's defaults (area 1, shift -1e-2).
+void test_belkin_spectrum() {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  icosphere(4, V, F);  // 2562 vertices
+  V = V * Eigen::Vector3d(1.0, 0.7, 0.45).asDiagonal();
+  V /= std::sqrt(gisym::surface_area(V, F));
+  Eigen::SparseMatrix<double> K;
+  Eigen::VectorXd A;
+  gisym::belkin_laplacian(V, F, 2.0, 3.0, true, K, A);
+  const int count = 20;
+  Eigen::VectorXd direct_values, values;
+  Eigen::MatrixXd direct_vectors, vectors;
+  gisym::SpectrumInfo info;
+  gisym::laplace_spectrum(K, A, count, -1e-2, direct_values, direct_vectors);
+  gisym::belkin_spectrum(V, F, K, A, 2.0, count, -1e-2, values, vectors, &info);
+  double value_error = 0, vector_error = 0;
+  int compared = 0;
+  for (int k = 1; k < count; ++k) {
+    value_error = std::max(value_error, std::abs(values[k] - direct_values[k]) / direct_values[k]);
+    // Eigenvectors are defined (up to sign) only where the eigenvalue is apart from its neighbours.
+    const double gap = std::min(direct_values[k] - direct_values[k - 1],
+                                k + 1 < count ? direct_values[k + 1] - direct_values[k] : direct_values[k]);
+    if (gap < 0.02 * direct_values[k]) continue;
+    ++compared;
+    vector_error = std::max(vector_error, 1 - std::abs(vectors.col(k).dot(A.asDiagonal() * direct_vectors.col(k))));
+  }
+  check(value_error < 1e-4, "belkin_spectrum: eigenvalues within 1e-4 of the direct solve (worst relative " +
+                                std::to_string(value_error) + ", " + std::to_string(info.iterations) + " iterations)");
+  check(compared >= 10 && vector_error < 1e-5,
+        "belkin_spectrum: " + std::to_string(compared) + " non-repeated eigenvectors within 1e-5 of the direct solve "
+        "(worst 1 - |<phi, phi_direct>_A| = " + std::to_string(vector_error) + ")");
 }
 
 void test_non_repeated() {
@@ -160,6 +199,7 @@ int main() {
         gisym::belkin_laplacian(V, F, 2.0, 3.0, true, K, A);
       },
       0.05);
+  test_belkin_spectrum();
   std::printf("%d passed, %d failed\n", checks - failures, failures);
   return failures == 0 ? 0 : 1;
 }

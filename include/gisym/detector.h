@@ -28,6 +28,11 @@ struct DetectOptions {
   // Belkin-Sun-Wang distances: along the surface (edge paths; its authors' geodesic variant) or
   // Euclidean (the paper's). Euclidean kernels bridge limbs that nearly touch.
   bool belkin_geodesic = true;
+  // Belkin-Sun-Wang eigensolver: preconditioned (LOBPCG from the cotangent eigenvectors,
+  // preconditioned by the cotangent Laplacian's Cholesky factor; never factors the BSW matrix,
+  // whose ~200-1000 non-zeros a row make its factor large and slow) or direct (shift-invert
+  // around a Cholesky factorisation of the BSW matrix itself).
+  bool belkin_preconditioned = true;
   // Eigenpairs computed first (the constant one included); more are computed while fewer than
   // `dims` non-repeated ones are found.
   int eigenpairs = 30;
@@ -58,6 +63,9 @@ struct DetectOptions {
   // Refuse, before the big allocations, a mesh whose estimated peak memory (estimate_memory())
   // exceeds this many bytes. The default depends on the machine: 80% of its physical memory.
   std::uint64_t max_memory = default_memory_limit();
+  // Debugging: write K and M (the mesh scaled to area 1) to this directory as Matrix Market files
+  // K.mtx and M.mtx (empty: not written), so that other eigensolvers can be run on the very same matrices.
+  std::string export_matrices;
   DetectionOptions detection;
 };
 

@@ -24,6 +24,7 @@ class EdgeGraph {
   std::vector<int> offsets_, neighbours_;  // compressed adjacency
   std::vector<double> lengths_;
   mutable std::vector<double> scratch_;  // tentative distances of within(), kept at infinity between calls
+  mutable std::vector<std::pair<double, int>> heap_;  // within()'s heap storage, reused
 };
 
 }  // namespace gisym

@@ -10,6 +10,7 @@ struct SpectrumInfo {
   int iterations = 0;          // Spectra's restarts
   int operations = 0;          // applications of the shift-inverted operator (linear solves)
   double max_residual = 0;     // max_i ||K phi_i - lambda_i A phi_i|| / ((|lambda_i| + 1) ||A phi_i||)
+  double max_error_estimate = -1;  // refine_spectrum only: max_i ||T r_i||_A, T the preconditioner (-1: not used)
 };
 
 // Computes the `count` smallest eigenpairs (the constant one included) of K phi = lambda A phi.
@@ -20,5 +21,29 @@ struct SpectrumInfo {
 // factorisation fails or Spectra does not converge.
 void laplace_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& A, int count, double shift,
                       Eigen::VectorXd& evals, Eigen::MatrixXd& evecs, SpectrumInfo* info = nullptr);
+
+// Refines approximate eigenpairs of K phi = lambda A phi into accurate ones: LOBPCG (Knyazev 2001)
+// from the block X0 (#V x m, m >= count: the extra columns speed up the last wanted ones),
+// preconditioned by a Cholesky factorisation of P - shift * A, P symmetric PSD and spectrally
+// close to K (for the Belkin-Sun-Wang K: the cotangent Laplacian on the same mesh, whose
+// eigenvectors are also a good X0). Never factors K, which may have ~1000 non-zeros a row.
+// Stops when the `count` smallest pairs have relative residual (as in SpectrumInfo) below
+// `tolerance`. Outputs as laplace_spectrum(); info->iterations counts LOBPCG steps and
+// info->operations products of K with a vector. Throws gisym::Error (Computation) if the
+// factorisation fails or 200 steps do not reach the tolerance.
+void refine_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& A,
+                     const Eigen::SparseMatrix<double>& P, double shift, double mass_weight, const Eigen::MatrixXd& X0, int count,
+                     double tolerance, Eigen::VectorXd& evals, Eigen::MatrixXd& evecs, SpectrumInfo* info = nullptr);
+
+// The smallest eigenpairs of a Belkin-Sun-Wang K (from belkin_laplacian(V, F, hs, ...), areas A)
+// without factoring it: refine_spectrum() from `count` + 5 cotangent eigenvectors, preconditioned
+// by (K_cotan - shift A)^-1 + 0.75 t A^-1, t = h^2 / 4 its heat-kernel time (its eigenvalues
+// saturate near 1/t where the cotangent ones keep growing), until the estimated eigenvector
+// error is below 5e-4. Measured against laplace_spectrum() on K (tests/unit_tests.cpp checks it):
+// eigenvalues within 1e-4 relative, eigenvectors of non-repeated eigenvalues within 1e-5 in
+// 1 - |<phi, phi_direct>_A|. Outputs as laplace_spectrum().
+void belkin_spectrum(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::SparseMatrix<double>& K,
+                     const Eigen::VectorXd& A, double hs, int count, double shift, Eigen::VectorXd& evals,
+                     Eigen::MatrixXd& evecs, SpectrumInfo* info = nullptr);
 
 }  // namespace gisym
