@@ -11,7 +11,7 @@ struct NearestNeighbors::Impl {
   explicit Impl(const RowMatrix& p)
       : points(p),
         data(points.data(), static_cast<size_t>(points.rows()), static_cast<size_t>(points.cols())),
-        index(data, flann::KDTreeSingleIndexParams(12, /*reorder=*/false)) {
+        index(data, flann::KDTreeSingleIndexParams(32, /*reorder=*/true)) {
     index.buildIndex();
   }
 };

@@ -31,8 +31,9 @@ void project_out(const Eigen::MatrixXd& X, const Eigen::MatrixXd& KX, const Eige
 // Makes the columns of Z A-orthonormal through the eigenvectors of its Gram matrix, dropping
 // directions that are numerically dependent (their Gram eigenvalue below 1e-10 after scaling).
 void orthonormalise(const Eigen::VectorXd& A, Pair& p) {
-  const Eigen::VectorXd scale = (p.Z.transpose() * (A.asDiagonal() * p.Z)).diagonal().cwiseSqrt().cwiseInverse();
-  Eigen::MatrixXd G = scale.asDiagonal() * (p.Z.transpose() * (A.asDiagonal() * p.Z)) * scale.asDiagonal();
+  const Eigen::MatrixXd gram = p.Z.transpose() * (A.asDiagonal() * p.Z);
+  const Eigen::VectorXd scale = gram.diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd G = scale.asDiagonal() * gram * scale.asDiagonal();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(G);
   std::vector<Eigen::Index> keep;
   for (Eigen::Index k = 0; k < G.rows(); ++k)
