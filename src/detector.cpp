@@ -125,7 +125,10 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
 
   // 3. Spectrum: more eigenpairs while fewer than d non-repeated ones are found.
   Eigen::MatrixXd evecs;
-  const bool preconditioned = o.laplacian == LaplacianKind::Belkin && o.belkin_preconditioned;
+  const bool preconditioned =
+      o.laplacian == LaplacianKind::Belkin &&
+      (o.belkin_eigensolver == BelkinEigensolver::Preconditioned ||
+       (o.belkin_eigensolver == BelkinEigensolver::Auto && K.nonZeros() > o.belkin_direct_nonzeros));
   for (;;) {
     progress("eigensolve: " + std::to_string(count) + " eigenpairs");
     if (preconditioned) {

@@ -92,14 +92,23 @@ const std::vector<OptionSpec>& detect_option_specs() {
                    else if (v == "euclidean") o.belkin_geodesic = false;
                    else throw std::invalid_argument("expected geodesic or euclidean, got '" + v + "'");
                  }},
-      OptionSpec{"belkin-eigensolver", "preconditioned|direct",
-                 "Belkin-Sun-Wang eigensolver: LOBPCG preconditioned by the cotangent Laplacian, or a direct factorisation",
-                 [](const DetectOptions& o) { return std::string(o.belkin_preconditioned ? "preconditioned" : "direct"); },
+      OptionSpec{"belkin-eigensolver", "auto|preconditioned|direct",
+                 "Belkin-Sun-Wang eigensolver: LOBPCG preconditioned by the cotangent Laplacian, a direct "
+                 "factorisation, or auto (direct up to --belkin-direct-nonzeros)",
+                 [](const DetectOptions& o) {
+                   return std::string(o.belkin_eigensolver == BelkinEigensolver::Auto             ? "auto"
+                                      : o.belkin_eigensolver == BelkinEigensolver::Preconditioned ? "preconditioned"
+                                                                                                   : "direct");
+                 },
                  [](DetectOptions& o, const std::string& v) {
-                   if (v == "preconditioned") o.belkin_preconditioned = true;
-                   else if (v == "direct") o.belkin_preconditioned = false;
-                   else throw std::invalid_argument("expected preconditioned or direct, got '" + v + "'");
+                   if (v == "auto") o.belkin_eigensolver = BelkinEigensolver::Auto;
+                   else if (v == "preconditioned") o.belkin_eigensolver = BelkinEigensolver::Preconditioned;
+                   else if (v == "direct") o.belkin_eigensolver = BelkinEigensolver::Direct;
+                   else throw std::invalid_argument("expected auto, preconditioned or direct, got '" + v + "'");
                  }},
+      OptionSpec{"belkin-direct-nonzeros", "N", "auto: the most non-zeros of a Belkin-Sun-Wang matrix solved directly",
+                 [](const DetectOptions& o) { return std::to_string(o.belkin_direct_nonzeros); },
+                 [](DetectOptions& o, const std::string& v) { o.belkin_direct_nonzeros = parse_int(v, 0, 2000000000); }},
       GISYM_INT("eigenpairs", eigenpairs, 2, 100000, "eigenpairs computed first (more while fewer than d are non-repeated)"),
       GISYM_INT("max-eigenpairs", max_eigenpairs, 2, 100000, "most eigenpairs computed while looking for d non-repeated ones"),
       GISYM_INT("dims", dims, 1, 200, "d: non-repeated eigenvalues in the restricted signature"),

@@ -112,10 +112,8 @@ void refine_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd
     Pair S{Eigen::MatrixXd(X.rows(), W.Z.cols() + previous.Z.cols()), Eigen::MatrixXd(X.rows(), W.Z.cols() + previous.Z.cols())};
     S.Z << W.Z, previous.Z;
     S.KZ << W.KZ, previous.KZ;
-    for (int pass = 0; pass < 2; ++pass) {  // twice: one pass loses orthogonality near convergence
-      project_out(X, KX, A, S);
-      orthonormalise(A, S);
-    }
+    project_out(X, KX, A, S);  // one pass: a second changed neither the iterations nor the accuracy measured
+    orthonormalise(A, S);
     // Rayleigh-Ritz on span(X, S).
     const Eigen::Index s = S.Z.cols();
     Eigen::MatrixXd H(m + s, m + s);

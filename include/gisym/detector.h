@@ -16,6 +16,7 @@
 namespace gisym {
 
 enum class LaplacianKind { Belkin, Cotan };
+enum class BelkinEigensolver { Auto, Preconditioned, Direct };
 
 // Every field is an option of `gisym detect`; its default is defined here and nowhere else.
 struct DetectOptions {
@@ -30,9 +31,12 @@ struct DetectOptions {
   bool belkin_geodesic = true;
   // Belkin-Sun-Wang eigensolver: preconditioned (LOBPCG from the cotangent eigenvectors,
   // preconditioned by the cotangent Laplacian's Cholesky factor; never factors the BSW matrix,
-  // whose ~200-1000 non-zeros a row make its factor large and slow) or direct (shift-invert
-  // around a Cholesky factorisation of the BSW matrix itself).
-  bool belkin_preconditioned = true;
+  // whose ~200-1000 non-zeros a row make its factor large and slow), direct (shift-invert around
+  // a Cholesky factorisation of the BSW matrix itself) or auto: direct while the matrix has at
+  // most belkin_direct_nonzeros non-zeros (measured faster there: 5k vertices, 0.9M non-zeros:
+  // 0.6 s direct, 0.9 s preconditioned; 10k, 3.1M: 3.6 s direct, 2.0 s preconditioned).
+  BelkinEigensolver belkin_eigensolver = BelkinEigensolver::Auto;
+  long belkin_direct_nonzeros = 2000000;
   // Eigenpairs computed first (the constant one included); more are computed while fewer than
   // `dims` non-repeated ones are found.
   int eigenpairs = 30;
