@@ -9,6 +9,20 @@ endif()
 
 option(GISYM_BUILD_TESTS "Build the C++ unit tests" ON)
 option(GISYM_FUZZ "Build the libFuzzer target gisym_fuzz_read_mesh (needs clang; scripts/fuzz)" OFF)
+# Eigen's dense products (the preconditioned eigensolver's block operations) vectorise only for
+# the instruction set compiled for: -march=native made them about 2.4x faster on the benchmark
+# machine. Turn off for a binary that must run on other CPUs.
+# The flag is part of gisym's interface: Eigen objects cross it, and Eigen's allocation alignment
+# follows the instruction set, so every user of the library must be compiled with it too.
+option(GISYM_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
+set(GISYM_ARCH_FLAGS "")
+if(GISYM_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native GISYM_HAS_MARCH_NATIVE)
+  if(GISYM_HAS_MARCH_NATIVE)
+    set(GISYM_ARCH_FLAGS -march=native)
+  endif()
+endif()
 
 # Dependencies: all from Debian 12's packages (scripts/setup installs them).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -54,6 +68,7 @@ target_link_libraries(gisym
   PRIVATE Spectra::Spectra OpenMeshCore CGAL::CGAL CGAL::Eigen3_support
           gisym_flann_headers gisym_cholmod)
 target_compile_definitions(gisym PRIVATE GISYM_VERSION="${PROJECT_VERSION}")
+target_compile_options(gisym PUBLIC ${GISYM_ARCH_FLAGS})
 set_target_properties(gisym PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(gisym_cli src/cli/main.cpp)

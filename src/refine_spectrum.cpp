@@ -109,9 +109,15 @@ void refine_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd
     for (size_t c = 0; c < active.size(); ++c) W.Z.col(static_cast<Eigen::Index>(c)) = TR.col(active[c]);
     W.KZ = symmetric_product(K, W.Z);
     products += static_cast<int>(W.Z.cols());
-    Pair S{Eigen::MatrixXd(X.rows(), W.Z.cols() + previous.Z.cols()), Eigen::MatrixXd(X.rows(), W.Z.cols() + previous.Z.cols())};
-    S.Z << W.Z, previous.Z;
-    S.KZ << W.KZ, previous.KZ;
+    // S = [W, P], P restricted to the active columns (converged ones no longer steer the search).
+    const Eigen::Index a = W.Z.cols(), p = previous.Z.cols() ? a : 0;
+    Pair S{Eigen::MatrixXd(X.rows(), a + p), Eigen::MatrixXd(X.rows(), a + p)};
+    S.Z.leftCols(a) = W.Z;
+    S.KZ.leftCols(a) = W.KZ;
+    for (Eigen::Index c = 0; c < p; ++c) {
+      S.Z.col(a + c) = previous.Z.col(active[static_cast<size_t>(c)]);
+      S.KZ.col(a + c) = previous.KZ.col(active[static_cast<size_t>(c)]);
+    }
     project_out(X, KX, A, S);  // one pass: a second changed neither the iterations nor the accuracy measured
     orthonormalise(A, S);
     // Rayleigh-Ritz on span(X, S).
