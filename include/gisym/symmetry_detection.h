@@ -25,7 +25,7 @@ struct DetectionOptions {
   // ... or, for refined maps (whose eigenfunctions may mix in repeated or nearly repeated
   // eigenspaces, which the coordinate score would punish), its retention is at least this: an
   // isometry commutes with the Laplacian, so it keeps each eigenfunction in its own eigenspace.
-  double min_retention = 0.7;
+  double min_retention = 0.5;
   // A refined symmetry after the first is reported only if its retention is within this of the
   // first's: a map that commutes with the Laplacian much less than the best one is a symmetry of
   // a smooth part of the shape (where few eigenfunctions see the difference), not of the whole.
