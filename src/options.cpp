@@ -140,7 +140,7 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_REAL("max-score", detection.max_score, 0, 10,
                  "largest score E(S)/E_identity(S) reported as a symmetry"),
       GISYM_REAL("max-coordinate-score", detection.max_coordinate_score, 0, 10,
-                 "largest median per-coordinate negation residual of an unrefined symmetry"),
+                 "largest median per-coordinate negation residual of a symmetry"),
       GISYM_REAL("min-retention", detection.min_retention, 0, 1,
                  "smallest retention (share of each eigenfunction kept in its eigenspace) of a refined symmetry"),
       GISYM_REAL("max-retention-gap", detection.max_retention_gap, 0, 1,

@@ -311,8 +311,8 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   const bool refining = options.refine_candidates > 0 && eigenbasis.cols() > 0;
   auto eligible = [&](const Candidate& c) {
     if (c.score > options.max_score || c.fixed > options.max_fixed_share) return false;
-    if (!refining) return c.coordinate_score <= options.max_coordinate_score;
-    return c.functional_map.size() > 0 && c.retention >= options.min_retention;
+    if (c.coordinate_score > options.max_coordinate_score) return false;
+    return !refining || (c.functional_map.size() > 0 && c.retention >= options.min_retention);
   };
   // A candidate worth composing with others: a partial symmetry (one that fixes a region, say
   // swaps the arms only) composed with another (the legs only) can give the global one.

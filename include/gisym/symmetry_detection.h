@@ -18,13 +18,11 @@ struct DetectionOptions {
   double coupling_threshold = 0.25;
   // A candidate is a symmetry when its score E(S) / identity_energy(S) is at most this ...
   double max_score = 0.3;
-  // ... and, for the paper's nearest-neighbour maps (no refinement), its coordinate score (the
-  // median over its negated coordinates of how well the map negates each; robust to a few
-  // eigenfunctions that mix) is at most this ...
+  // ... and its coordinate score (the median over its negated coordinates of how well the map
+  // negates each; robust to a few eigenfunctions that mix) is at most this ...
   double max_coordinate_score = 0.09;
-  // ... or, for refined maps (whose eigenfunctions may mix in repeated or nearly repeated
-  // eigenspaces, which the coordinate score would punish), its retention is at least this: an
-  // isometry commutes with the Laplacian, so it keeps each eigenfunction in its own eigenspace.
+  // ... and, for refined maps, its retention is at least this: an isometry commutes with the
+  // Laplacian, so it keeps each eigenfunction in its own eigenspace.
   double min_retention = 0.5;
   // A refined symmetry after the first is reported only if its retention is within this of the
   // first's: a map that commutes with the Laplacian much less than the best one is a symmetry of
