@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <vector>
 
@@ -29,10 +30,16 @@ double belkin_kernel_width(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, d
   return hs * edge_sum / (3.0 * static_cast<double>(F.rows()));
 }
 
-std::vector<std::vector<std::pair<int, double>>> belkin_neighbours(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                                                                   double radius, bool geodesic,
-                                                                   const std::vector<int>& rows) {
-  std::vector<std::vector<std::pair<int, double>>> neighbours(rows.size());
+namespace {
+
+// Calls visit(k, neighbourhood) for each k in 0..rows.size()-1 in order, the neighbourhood of
+// rows[k] being every (j, d_ij) with Euclidean distance d_ij < radius (j = rows[k] included),
+// restricted with `geodesic` to vertices reached along the surface. One row at a time, so that
+// belkin_laplacian() need not hold every row's list.
+void visit_belkin_neighbours(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double radius, bool geodesic,
+                             const std::vector<int>& rows,
+                             const std::function<void(size_t, const std::vector<std::pair<int, double>>&)>& visit) {
+  std::vector<std::pair<int, double>> neighbours;
   if (geodesic) {
     // Neighbours reached along the surface; the kernel still uses their Euclidean distance,
     // which within a few h is the geodesic one (edge paths zig-zag: they exceed it by up to
@@ -41,10 +48,12 @@ std::vector<std::vector<std::pair<int, double>>> belkin_neighbours(const Eigen::
     std::vector<std::pair<int, double>> reached;
     for (size_t k = 0; k < rows.size(); ++k) {
       graph.within(rows[k], 1.25 * radius, reached);
+      neighbours.clear();
       for (const auto& [j, path] : reached) {
         const double d = (V.row(rows[k]) - V.row(j)).norm();
-        if (d < radius) neighbours[k].emplace_back(j, d);
+        if (d < radius) neighbours.emplace_back(j, d);
       }
+      visit(k, neighbours);
     }
   } else {
     const RowMatrix points = V;
@@ -52,10 +61,23 @@ std::vector<std::vector<std::pair<int, double>>> belkin_neighbours(const Eigen::
     for (size_t k = 0; k < rows.size(); ++k) queries.row(static_cast<Eigen::Index>(k)) = V.row(rows[k]);
     std::vector<std::vector<int>> close;
     NearestNeighbors(points).within(queries, radius, close);
-    for (size_t k = 0; k < rows.size(); ++k)
-      for (const int j : close[k]) neighbours[k].emplace_back(j, (V.row(rows[k]) - V.row(j)).norm());
+    for (size_t k = 0; k < rows.size(); ++k) {
+      neighbours.clear();
+      for (const int j : close[k]) neighbours.emplace_back(j, (V.row(rows[k]) - V.row(j)).norm());
+      visit(k, neighbours);
+    }
   }
-  return neighbours;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::pair<int, double>>> belkin_neighbours(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                                                   double radius, bool geodesic,
+                                                                   const std::vector<int>& rows) {
+  std::vector<std::vector<std::pair<int, double>>> out(rows.size());
+  visit_belkin_neighbours(V, F, radius, geodesic, rows,
+                          [&](size_t k, const std::vector<std::pair<int, double>>& near) { out[k] = near; });
+  return out;
 }
 
 void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho, bool geodesic,
@@ -72,9 +94,15 @@ void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double
   std::vector<double> values;
   Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n);
   std::vector<std::pair<int, double>> row;  // (j, d_ij) for j > i, d_ij < rho * h
-  auto add_row = [&](Eigen::Index i) {
+  std::vector<int> all(static_cast<size_t>(n));
+  std::iota(all.begin(), all.end(), 0);
+  visit_belkin_neighbours(V, F, rho * h, geodesic, all, [&](size_t k, const std::vector<std::pair<int, double>>& near) {
+    const int i = static_cast<int>(k);
+    row.clear();
+    for (const auto& [j, d] : near)
+      if (j > i) row.emplace_back(j, d);
     std::sort(row.begin(), row.end());
-    columns.push_back(static_cast<int>(i));
+    columns.push_back(i);
     values.push_back(0.0);
     for (const auto& [j, d] : row) {
       if (A[i] == 0 || A[j] == 0) continue;  // an unreferenced vertex has no area and no interaction
@@ -85,34 +113,7 @@ void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double
       diagonal[j] += w;
     }
     offsets.push_back(static_cast<int>(columns.size()));
-  };
-  if (geodesic) {
-    // Neighbours reached along the surface; the kernel still uses their Euclidean distance,
-    // which within a few h is the geodesic one (edge paths zig-zag: they exceed it by up to
-    // about 15%, hence the slack in the search radius).
-    const EdgeGraph graph(V, F);
-    std::vector<std::pair<int, double>> reached;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      graph.within(static_cast<int>(i), 1.25 * rho * h, reached);
-      row.clear();
-      for (const auto& [j, path] : reached) {
-        if (j <= i) continue;
-        const double d = (V.row(i) - V.row(j)).norm();
-        if (d < rho * h) row.emplace_back(j, d);
-      }
-      add_row(i);
-    }
-  } else {
-    const RowMatrix points = V;
-    std::vector<std::vector<int>> close;
-    NearestNeighbors(points).within(points, rho * h, close);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      row.clear();
-      for (const int j : close[static_cast<size_t>(i)])
-        if (j > i) row.emplace_back(j, (V.row(i) - V.row(j)).norm());
-      add_row(i);
-    }
-  }
+  });
   for (Eigen::Index i = 0; i < n; ++i) values[static_cast<size_t>(offsets[static_cast<size_t>(i)])] = diagonal[i];
   const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> upper(
       n, n, static_cast<Eigen::Index>(values.size()), offsets.data(), columns.data(), values.data());
