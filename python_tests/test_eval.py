@@ -264,13 +264,17 @@ def test_colored_ply_and_show(gisym_bin, bent, tmp_path):
     assert show.returncode == 3 and "--colored" in show.stderr
 
 
-def test_real_mesh(gisym_bin, data_dir, tmp_path):
-    mesh = data_dir / "faust_bcicp_5k" / "tr_reg_000.off"
-    truth = data_dir / "faust_bcicp_5k" / "tr_reg_000.sym.txt"
+def real_mesh(data_dir, name):
+    """(mesh path, truth path, V, F, pairs) of data_dir/name (no extension); skips when absent."""
+    mesh, truth = data_dir / (name + ".off"), data_dir / (name + ".sym.txt")
     if not (mesh.is_file() and truth.is_file()):
-        pytest.skip("faust_bcicp_5k/tr_reg_000 not in %s" % data_dir)
+        pytest.skip("%s not in %s" % (name, data_dir))
     V, F = read_mesh(mesh)
-    pairs = read_sym(truth)
+    return mesh, truth, V, F, read_sym(truth)
+
+
+def test_real_mesh(gisym_bin, data_dir, tmp_path):
+    mesh, truth, V, F, pairs = real_mesh(data_dir, "faust_bcicp_5k/tr_reg_000")
     T = np.arange(len(V))
     T[pairs[:, 0]] = pairs[:, 1]
     write_map(tmp_path / "truth.txt", T)
@@ -292,12 +296,7 @@ def test_real_mesh_with_bad_triangles(gisym_bin, data_dir, tmp_path):
     import scipy.sparse as sp
     from scipy.sparse.csgraph import dijkstra
 
-    mesh = data_dir / "tosca_bcicp_5k_iso" / "cat1.off"
-    truth = data_dir / "tosca_bcicp_5k_iso" / "cat1.sym.txt"
-    if not (mesh.is_file() and truth.is_file()):
-        pytest.skip("tosca_bcicp_5k_iso/cat1 not in %s" % data_dir)
-    V, F = read_mesh(mesh)
-    pairs = read_sym(truth)
+    mesh, truth, V, F, pairs = real_mesh(data_dir, "tosca_bcicp_5k_iso/cat1")
     write_map(tmp_path / "identity.txt", np.arange(len(V)))
     out = eval_json(gisym_bin, mesh, [tmp_path / "identity.txt"], truth, "--max-pairs", "400")
     sample = pairs[(np.arange(400) * len(pairs)) // 400]
