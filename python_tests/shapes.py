@@ -284,14 +284,19 @@ def mobius(n_u=120, n_v=23, half_width=0.8):
 # no symmetry
 
 
-ASYM_LIMBS = (1.0, 0.7, 0.45)  # protrusion amplitudes: three limbs of different lengths
+ASYM_LIMBS = (2.5, 2.0, 1.5, 1.0, 0.6)  # protrusion amplitudes: five limbs of different lengths
 
 
-def asymmetric(subdivisions=4, seed=4, n_bumps=5):
-    """An ellipsoid with three limbs of different lengths and a few bumps, all in random
-    (seeded) directions: no symmetry. Bumps alone are not enough: intrinsically a bumpy
-    sphere stays within a few percent of a sphere, which has every reflection; limbs of
-    different lengths make every self-map distort geodesic distances a lot."""
+def asymmetric(subdivisions=4, seed=7, n_bumps=5):
+    """An ellipsoid with five limbs of different lengths and a few bumps, all in random
+    (seeded) directions: no symmetry, by a margin that has to be measured, not assumed.
+    Intrinsically a bumpy sphere stays within a few percent of a sphere, which has every
+    reflection, and a few small limbs do not change that: the earlier blob of this suite (three
+    limbs of amplitude 1.0, 0.7, 0.45) has self-maps with a geodesic distortion of 0.023*sqrt(area)
+    and a retention of 0.66-0.86, as isometric as the left-right maps of TOSCA's posed cats, and
+    so do some seeds of this construction. With this seed every refined candidate map that
+    fixes at most 15% of the vertices has a distortion of at least 0.063 (Belkin-Sun-Wang: 0.090),
+    and those under the 0.07 gate a retention of at most 0.26 (the gate: 0.5)."""
     U, F = icosphere(subdivisions)
     rng = np.random.default_rng(seed)
     limb_dirs = rng.normal(size=(len(ASYM_LIMBS), 3))
@@ -302,7 +307,7 @@ def asymmetric(subdivisions=4, seed=4, n_bumps=5):
     s += gaussian_bumps(U, centers, amps, widths)
     V = U * np.array([1.0, 1.3, 1.7])[None, :] * s[:, None]
     return Shape("asymmetric", V, F, {},
-                 "ellipsoid with three limbs of different lengths and %d bumps in random "
+                 "ellipsoid with five limbs of different lengths and %d bumps in random "
                  "(seed %d) directions: no symmetry" % (n_bumps, seed))
 
 

@@ -29,8 +29,12 @@ def test_exhaustive_search_agrees_with_default(gisym_bin, tmp_path):
     exhaustive_maps = validate_outputs(tmp_path / "exhaustive", len(shape.V)).maps
     assert len(maps) >= 3, default["symmetries"]
     assert len(exhaustive_maps) == len(maps), (default["symmetries"], exhaustive["symmetries"])
-    for m in maps:  # each default map is one of the exhaustive mode's (nearly everywhere)
-        agree = max(np.mean(m == e) for e in exhaustive_maps)
+    # each default map is one of the exhaustive mode's nearly everywhere: images within
+    # 0.05*sqrt(area) of each other (the accuracy the suite asks of a map) at 90% of the vertices;
+    # the maps of the shape's inexact x-mirror (median error 0.01-0.02) differ vertex by vertex
+    scale = np.sqrt(default["mesh"]["area"])
+    for m in maps:
+        agree = max(np.mean(np.linalg.norm(shape.V[m] - shape.V[e], axis=1) <= 0.05 * scale) for e in exhaustive_maps)
         assert agree >= 0.9, agree
     ranked = [c for c in exhaustive["candidates"] if c["source"] == "exhaustive"]
     assert ranked, "the exhaustive mode produced no candidate of its own"

@@ -89,3 +89,24 @@ def test_left_right_ranked_first_on_most(results, capsys):
     with capsys.disabled():
         print("\n".join(lines))
     assert len(passed) >= need, "\n".join(lines)
+
+
+@pytest.mark.parametrize("lap", ["belkin", "cotan"])
+def test_bunny_has_no_symmetry(gisym_bin, data_dir, tmp_path, lap):
+    """The Stanford bunny (classic/bunny.off, listed in the data's README as having no symmetry)
+    is the real-world false positive to avoid: its best refined self-maps measured a geodesic
+    distortion of 0.043-0.07 * sqrt(area), under the 0.07 gate, but a retention of only
+    0.41-0.47, under the 0.5 gate. Nothing may be reported."""
+    import json
+    import subprocess
+
+    mesh = data_dir / "classic" / "bunny.off"
+    if not mesh.is_file():
+        pytest.skip("%s not found" % mesh)
+    out = tmp_path / "bunny"
+    p = subprocess.run([str(gisym_bin), "detect", str(mesh), "-o", str(out), "--quiet", "--laplacian", lap],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    rep = json.loads((out / "report.json").read_text())
+    assert rep["symmetries"] == [], "the bunny got %d symmetries: %s" % (
+        len(rep["symmetries"]), [(s["sign_sequence"], s["distortion"], s["retention"]) for s in rep["symmetries"]])

@@ -157,11 +157,27 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   const Eigen::Index null = report.null_eigenvalues;
   const Eigen::Index basis_size = std::max<Eigen::Index>(std::min<Eigen::Index>(o.refine_basis, evecs.cols()) - null, 0);
   const Eigen::MatrixXd basis = evecs.middleCols(null, basis_size);
-  report.detection = detect_symmetries(s, A, queries, o.detection, basis, report.eigenvalues.segment(null, basis_size));
+  // The geodesic distortion gates and ranks the refined maps, which are known on the queries
+  // only: its sample vertices are queries. One instance, so its distance fields serve the
+  // reported maps too.
+  auto among_queries = [&](int count) {
+    std::vector<int> picked;
+    for (const int r : sample_vertices(static_cast<int>(queries.size()), count)) picked.push_back(queries[static_cast<size_t>(r)]);
+    return picked;
+  };
+  GeodesicDistortion geodesic(V, F, among_queries(o.distortion_sources), among_queries(o.distortion_targets));
+  QueryMapDistortion query_map_distortion;
+  if (o.distortion_sources > 0)
+    query_map_distortion = [&](const Eigen::VectorXi& image) {
+      Eigen::VectorXi map = Eigen::VectorXi::LinSpaced(n, 0, n - 1);
+      for (size_t r = 0; r < queries.size(); ++r) map[queries[r]] = image[static_cast<Eigen::Index>(r)];
+      return geodesic(map);
+    };
+  report.detection = detect_symmetries(s, A, queries, o.detection, basis, report.eigenvalues.segment(null, basis_size),
+                                       query_map_distortion);
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.
-  GeodesicDistortion geodesic(V, F, sample_vertices(n, o.distortion_sources), sample_vertices(n, o.distortion_targets));
   for (const int k : report.detection.symmetries) {
     const Candidate& c = report.detection.candidates[static_cast<size_t>(k)];
     Symmetry sym;

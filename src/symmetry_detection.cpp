@@ -164,6 +164,22 @@ struct Scorer {
     return between < 0.2 * std::min(moved_a, moved_b);
   }
 
+  // Whether two maps are one symmetry: they agree (images closer to each other, in signature
+  // space, than half of how far the first moves the point) on most of the queries' area. A map
+  // that agrees with a better one on most of the shape is a worse version of it (one limb mapped
+  // differently, say), not another symmetry; distinct symmetries agree only near fixed sets.
+  bool same_symmetry(const Candidate& a, const Candidate& b) const {
+    double agree = 0, total = 0;
+    for (size_t r = 0; r < queries.size(); ++r) {
+      const int q = queries[r];
+      const Eigen::Index k = static_cast<Eigen::Index>(r);
+      total += w[q];
+      if ((s.row(a.query_map[k]) - s.row(b.query_map[k])).squaredNorm() < 0.25 * (s.row(a.query_map[k]) - s.row(q)).squaredNorm())
+        agree += w[q];
+    }
+    return agree > 0.5 * total;
+  }
+
   // The candidate's map refined in the eigenbasis (the rounds on the coarse queries, then every
   // query mapped among the queries), its signs read back from the refined map.
   Candidate refined(const Candidate& c, const MapRefinementOptions& options) const {
@@ -256,7 +272,8 @@ std::vector<int> sample_vertices(int n, int count) {
 
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
                                   const std::vector<int>& queries, const DetectionOptions& options,
-                                  const Eigen::MatrixXd& eigenbasis, const Eigen::VectorXd& eigenvalues) {
+                                  const Eigen::MatrixXd& eigenbasis, const Eigen::VectorXd& eigenvalues,
+                                  const QueryMapDistortion& distortion) {
   DetectionResult result;
   const int d = static_cast<int>(signature.cols());
 
@@ -309,21 +326,29 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
       add_refined(signs, "exhaustive");
 
   const bool refining = options.refine_candidates > 0 && eigenbasis.cols() > 0;
+  const bool measured = refining && static_cast<bool>(distortion);
+  auto passes_first_gates = [&](const Candidate& c) {
+    return c.score <= options.max_score && c.fixed <= options.max_fixed_share;
+  };
   auto eligible = [&](const Candidate& c) {
-    if (c.score > options.max_score || c.fixed > options.max_fixed_share) return false;
-    if (c.coordinate_score > options.max_coordinate_score) return false;
-    return !refining || (c.functional_map.size() > 0 && c.retention >= options.min_retention);
+    if (!passes_first_gates(c)) return false;
+    if (refining && (c.functional_map.size() == 0 || c.retention < options.min_retention)) return false;
+    if (measured) return c.distortion >= 0 && c.distortion <= options.max_distortion;
+    return c.coordinate_score <= options.max_coordinate_score;
   };
   // A candidate worth composing with others: a partial symmetry (one that fixes a region, say
   // swaps the arms only) composed with another (the legs only) can give the global one.
   auto composable = [&](const Candidate& c) { return c.score <= options.max_score && !is_identity(c.signs); };
-  // Eligible candidates first. Refined maps: the highest retention first (the closest to
-  // commuting with the Laplacian, as an isometry does); their scores are near 0 for every good
-  // one, too close to tell a symmetry of the whole shape from one of its smooth part only.
+  // Eligible candidates first. Refined maps: the lowest distortion first (the closest to an
+  // isometry), or without it the highest retention (the closest to commuting with the Laplacian,
+  // as an isometry does); their scores are near 0 for every good one, too close to tell a
+  // symmetry of the whole shape from one of its smooth part only.
   auto better = [&](const Candidate& a, const Candidate& b) {
     if (eligible(a) != eligible(b)) return eligible(a);
     const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
     if (ra != rb) return ra;
+    if (ra && measured && (a.distortion >= 0) != (b.distortion >= 0)) return a.distortion >= 0;
+    if (ra && measured && a.distortion != b.distortion) return a.distortion < b.distortion;
     if (ra && a.retention != b.retention) return a.retention > b.retention;
     return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
   };
@@ -331,14 +356,17 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     std::stable_sort(list.begin(), list.end(), better);
     return list;
   };
-  // The first `count` candidates of `list` (ranked) whose maps differ from every earlier one's,
-  // and that pass `filter`.
-  auto distinct = [&](const std::vector<Candidate>& list, int count, auto filter) {
+  // The first `count` candidates of `list` (ranked) whose maps differ from every earlier one's
+  // (same_map; with `symmetries`, same_symmetry), and that pass `filter`.
+  auto distinct = [&](const std::vector<Candidate>& list, int count, auto filter, bool symmetries = false) {
     std::vector<int> picked;
     for (size_t k = 0; k < list.size() && static_cast<int>(picked.size()) < count; ++k) {
       if (!filter(list[k])) continue;
       bool repeat = false;
-      for (const int p : picked) repeat = repeat || scorer.same_map(list[static_cast<size_t>(p)], list[k]);
+      for (const int p : picked) {
+        const Candidate& earlier = list[static_cast<size_t>(p)];
+        repeat = repeat || (symmetries ? scorer.same_symmetry(earlier, list[k]) : scorer.same_map(earlier, list[k]));
+      }
       if (!repeat) picked.push_back(static_cast<int>(k));
     }
     return picked;
@@ -351,7 +379,17 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
 
   // Refined candidates: the best distinct ones of the pool, with their maps refined.
   std::vector<Candidate> refined;
-  auto refine = [&](const Candidate& c) { refined.push_back(scorer.refined(c, options.refinement)); };
+  auto refine = [&](const Candidate& c) {
+    std::vector<int> starts{options.refinement.first};
+    if (options.refine_restart > 0 && options.refine_restart != options.refinement.first) starts.push_back(options.refine_restart);
+    for (const int first : starts) {
+      MapRefinementOptions rounds = options.refinement;
+      rounds.first = first;
+      refined.push_back(scorer.refined(c, rounds));
+      Candidate& r = refined.back();
+      if (measured && passes_first_gates(r) && r.retention >= options.min_retention) r.distortion = distortion(r.query_map);
+    }
+  };
   if (refining) {
     const std::vector<Candidate> list = pool_list();
     for (const int k : distinct(list, options.refine_candidates, [](const Candidate&) { return true; })) refine(list[static_cast<size_t>(k)]);
@@ -374,7 +412,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   }
 
   result.candidates = current();
-  result.symmetries = distinct(result.candidates, options.max_symmetries, eligible);
+  result.symmetries = distinct(result.candidates, options.max_symmetries, eligible, true);
   if (refining && !result.symmetries.empty()) {
     const double best = result.candidates[static_cast<size_t>(result.symmetries.front())].retention;
     result.symmetries.erase(std::remove_if(result.symmetries.begin(), result.symmetries.end(), [&](int k) {

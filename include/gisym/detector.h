@@ -51,10 +51,11 @@ struct DetectOptions {
   double shift = -1e-2;
   // The sums of sections 4-4.2 run over at most this many (evenly strided) vertices.
   int samples = 2000;
-  // The geodesic distortion of each symmetry (report only) is measured from this many source
-  // vertices (evenly strided; 0: not measured) ...
+  // The geodesic distortion of each refined candidate (which gates and ranks them) and of each
+  // reported symmetry is measured from this many source vertices (evenly strided among the
+  // `samples`; 0: not measured, and refined maps are gated by coordinate score and retention) ...
   int distortion_sources = 12;
-  // ... to this many target vertices.
+  // ... to this many target vertices (among the `samples` too).
   int distortion_targets = 500;
   // On a mesh of several connected components, use the largest (by area) and map the other
   // vertices to themselves; without it such a mesh is refused.

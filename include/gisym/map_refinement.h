@@ -7,8 +7,10 @@
 namespace gisym {
 
 struct MapRefinementOptions {
-  // The basis grows from this many eigenfunctions ...
-  int first = 10;
+  // The basis grows from this many eigenfunctions (few: the first, most stable eigenfunctions
+  // fix the map's coarse structure from a rough start; from 10, maps that fix a quarter of the
+  // vertices collapsed to the identity on TOSCA's cats) ...
+  int first = 4;
   // ... by this many per round, up to every column of the basis.
   int step = 5;
   // The rounds run on this many (evenly strided) vertices; only the last one maps every vertex.

@@ -1,6 +1,7 @@
 // Stage 5b: candidate sign sequences, their refinement and their ranking.
 #pragma once
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,12 +19,19 @@ struct DetectionOptions {
   double coupling_threshold = 0.25;
   // A candidate is a symmetry when its score E(S) / identity_energy(S) is at most this ...
   double max_score = 0.3;
-  // ... and its coordinate score (the median over its negated coordinates of how well the map
-  // negates each; robust to a few eigenfunctions that mix) is at most this ...
-  double max_coordinate_score = 0.09;
   // ... and, for refined maps, its retention is at least this: an isometry commutes with the
-  // Laplacian, so it keeps each eigenfunction in its own eigenspace.
+  // Laplacian, so it keeps each eigenfunction in its own eigenspace (the Stanford bunny's and
+  // the fertility statue's best maps: 0.41-0.47; correct maps on 45 real meshes: 0.5-0.99) ...
   double min_retention = 0.5;
+  // ... and, for refined maps whose geodesic distortion is measured (detect_symmetries' `distortion`),
+  // that distortion (mean |g(p,q) - g(Tp,Tq)| / sqrt(area)) is at most this: an intrinsic symmetry
+  // preserves geodesic distances, which is what it is. On 45 real meshes (both Laplacians)
+  // correct maps measured 0.005-0.065 (90% below 0.065), wrong ones 0.02-0.24 (90% above 0.05).
+  double max_distortion = 0.07;
+  // ... and, without a distortion, its coordinate score (the median over its negated coordinates
+  // of how well the map negates each; robust to a few eigenfunctions that mix) is at most this.
+  // It refuses maps whose eigenfunctions mix, right or wrong (TOSCA's posed cats: 0.11-0.43).
+  double max_coordinate_score = 0.09;
   // A refined symmetry after the first is reported only if its retention is within this of the
   // first's: a map that commutes with the Laplacian much less than the best one is a symmetry of
   // a smooth part of the shape (where few eigenfunctions see the difference), not of the whole.
@@ -57,6 +65,12 @@ struct DetectionOptions {
   // The rounds of that refinement (its `samples` field is not used here: the rounds run on the
   // queries).
   MapRefinementOptions refinement;
+  // Each of those candidates is refined a second time, the rounds starting from this many
+  // eigenfunctions instead of refinement.first (0: once only). A few functions recover maps from
+  // rough starts; more keep maps whose leading eigenfunctions mix. Either alone lost TOSCA-5k
+  // meshes the other found (from 4: cat0, horse5 under Belkin-Sun-Wang; from 10: 5 of 26 under
+  // cotan); the distortion then picks the better map.
+  int refine_restart = 10;
 };
 
 // One candidate sign sequence and how it scored.
@@ -72,6 +86,7 @@ struct Candidate {
   double fixed = 0;         // share of the query vertices the map fixes (area-weighted)
   double retention = 0;     // mean over the eigenbasis of the share of phi_k o T in phi_k's own
                             // eigenspace: 1 for an isometry (it commutes with the Laplacian)
+  double distortion = -1;   // refined maps: geodesic distortion (see max_distortion); -1: not measured
   bool kept = false;        // reported as a symmetry
   Eigen::VectorXi query_map;       // the images of the queries under the candidate's map
   Eigen::MatrixXd functional_map;  // refined candidates: C (K x K) of their map; else empty
@@ -85,6 +100,10 @@ struct DetectionResult {
   std::vector<int> symmetries;         // indices into candidates of the kept ones, best first
 };
 
+// The geodesic distortion of a map given on the queries (image[r] = T(queries[r])); see
+// GeodesicDistortion, whose sample vertices must then be queries.
+using QueryMapDistortion = std::function<double(const Eigen::VectorXi& image)>;
+
 // Runs sections 4.1 and 4.2 (negative eigenfunctions, coupling, groups), makes candidates from
 // the groups, their compositions, low-dimensional seeds and (optionally) the exhaustive search,
 // refines every candidate's signs against the map it induces, and ranks them by score. The best
@@ -94,9 +113,12 @@ struct DetectionResult {
 // signature: #V x d; weights: per-vertex areas (sum 1); queries: the vertices the sums run over.
 // eigenbasis (#V x K, A-orthonormal) and eigenvalues (K): non-constant eigenpairs, ascending,
 // repeated ones included, for the map refinement and the retention check; empty to skip both.
+// distortion: measures refined maps that pass the other gates, which are then gated and ranked
+// by it (the lowest first); empty: gated by coordinate score and retention, ranked by retention.
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
                                   const std::vector<int>& queries, const DetectionOptions& options,
-                                  const Eigen::MatrixXd& eigenbasis = {}, const Eigen::VectorXd& eigenvalues = {});
+                                  const Eigen::MatrixXd& eigenbasis = {}, const Eigen::VectorXd& eigenvalues = {},
+                                  const QueryMapDistortion& distortion = {});
 
 // A deterministic subsample of at most `count` of the vertices 0..n-1 (evenly strided).
 std::vector<int> sample_vertices(int n, int count);
