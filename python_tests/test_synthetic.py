@@ -258,3 +258,21 @@ def test_mobius_default_options_terminate(gisym_bin, cases, tmp_path):
     except subprocess.TimeoutExpired:
         pytest.fail("gisym detect on the Moebius strip (default options) ran over 120 s")
     assert res.returncode in (0, 4), res.stderr
+
+
+@pytest.mark.parametrize("lap", LAPLACIANS)
+def test_detection_on_a_vertex_subsample(gisym_bin, cases, tmp_path, lap):
+    """--search-points below the vertex count: detection searches and refines among an evenly
+    strided subsample (as on every mesh above 10,000 vertices), and what it finds must still map
+    every vertex right (a mix-up of subsample positions and vertex indices would not)."""
+    case = cases["bent_body"]
+    n = len(case.shape.V)
+    out = tmp_path / "out"
+    res = run_gisym(["detect", case.path, "-o", out, "--laplacian", lap, "--quiet",
+                     "--search-points", str(n // 3)], timeout=300)
+    assert res.returncode == 0, res.stderr
+    outputs = validate_outputs(out, n, len(case.shape.F))
+    assert outputs.report["options"]["search-points"] == n // 3
+    assert outputs.maps, "no symmetry found on a subsample of %d of %d vertices" % (n // 3, n)
+    share = case.share_within(outputs.maps[0], "x_mirror")
+    assert share >= MIN_SHARE, "symmetry-0 on a subsample: %.3f of vertices within %.2f" % (share, TOL)

@@ -148,9 +148,21 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   const Eigen::MatrixXd s = restricted_signature(report.eigenvalues, evecs, report.signature);
   timer.done("signature");
 
-  // 5. Detection.
+  // 5. Detection, on an evenly strided subsample of the vertices (all of them up to
+  // search_points): its sums run over 2000 queries and its refinement over 1000, so a finer
+  // point set only slows the nearest-neighbour searches. What it finds, sign sequences and
+  // functional maps, applies to every vertex.
   progress("detection: d = " + std::to_string(s.cols()));
-  const std::vector<int> queries = sample_vertices(n, o.samples);
+  const std::vector<int> points = sample_vertices(n, o.search_points);
+  const int m = static_cast<int>(points.size());
+  auto rows_at = [&](const Eigen::MatrixXd& X) {
+    Eigen::MatrixXd out(m, X.cols());
+    for (int r = 0; r < m; ++r) out.row(r) = X.row(points[static_cast<size_t>(r)]);
+    return out;
+  };
+  Eigen::VectorXd point_areas(m);
+  for (int r = 0; r < m; ++r) point_areas[r] = A[points[static_cast<size_t>(r)]];
+  const std::vector<int> queries = sample_vertices(m, o.samples);  // positions in `points`
   // The refinement basis: the first refine_basis eigenpairs, the null ones (constant per part)
   // left out: every map keeps them.
   report.null_eigenvalues = null_eigenvalues(report.eigenvalues);
@@ -162,7 +174,8 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   // reported maps too.
   auto among_queries = [&](int count) {
     std::vector<int> picked;
-    for (const int r : sample_vertices(static_cast<int>(queries.size()), count)) picked.push_back(queries[static_cast<size_t>(r)]);
+    for (const int r : sample_vertices(static_cast<int>(queries.size()), count))
+      picked.push_back(points[static_cast<size_t>(queries[static_cast<size_t>(r)])]);
     return picked;
   };
   GeodesicDistortion geodesic(V, F, among_queries(o.distortion_sources), among_queries(o.distortion_targets));
@@ -170,11 +183,12 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   if (o.distortion_sources > 0)
     query_map_distortion = [&](const Eigen::VectorXi& image) {
       Eigen::VectorXi map = Eigen::VectorXi::LinSpaced(n, 0, n - 1);
-      for (size_t r = 0; r < queries.size(); ++r) map[queries[r]] = image[static_cast<Eigen::Index>(r)];
+      for (size_t r = 0; r < queries.size(); ++r)
+        map[points[static_cast<size_t>(queries[r])]] = points[static_cast<size_t>(image[static_cast<Eigen::Index>(r)])];
       return geodesic(map);
     };
-  report.detection = detect_symmetries(s, A, queries, o.detection, basis, report.eigenvalues.segment(null, basis_size),
-                                       query_map_distortion);
+  report.detection = detect_symmetries(rows_at(s), point_areas, queries, o.detection, rows_at(basis),
+                                       report.eigenvalues.segment(null, basis_size), query_map_distortion);
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.

@@ -49,7 +49,11 @@ struct DetectOptions {
   double repeat_tolerance = 0.02;
   // Spectral shift of the shift-invert eigensolver, on the mesh scaled to area 1.
   double shift = -1e-2;
-  // The sums of sections 4-4.2 run over at most this many (evenly strided) vertices.
+  // Detection works on at most this many (evenly strided) vertices: its nearest-neighbour
+  // searches and refinement run among them; the sign sequences and functional maps it finds then
+  // map every vertex.
+  int search_points = 10000;
+  // The sums of sections 4-4.2 run over at most this many (evenly strided) of those vertices.
   int samples = 2000;
   // The geodesic distortion of each refined candidate (which gates and ranks them) and of each
   // reported symmetry is measured from this many source vertices (evenly strided among the
