@@ -149,11 +149,10 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
         assert len(m) == n_vertices, "%s: %d map lines for %d vertices" % (p.name, len(m), n_vertices)
         assert m.min() >= 0 and m.max() < n_vertices, "%s: index out of range" % p.name
     measured = [rep["candidates"][s["candidate"]]["distortion"] for s in syms]
-    if syms and all(s["refined"] for s in syms) and all(d >= 0 for d in measured):
-        # refined maps with a measured distortion: the lowest first, each within max-distortion
-        assert measured == sorted(measured), "symmetries not ranked by distortion"
-        assert max(measured) <= rep["options"]["max-distortion"] + 1e-12, "kept symmetry above max-distortion"
-    elif syms and all(s["refined"] for s in syms):  # refined maps otherwise: the highest retention first
+    if syms and all(s["refined"] for s in syms):  # refined maps: the highest retention first
+        if rep["options"]["distortion-sources"] > 0:  # ... each within max-distortion
+            assert 0 <= max(measured) <= rep["options"]["max-distortion"] + 1e-12, \
+                "kept symmetry above max-distortion: %s" % measured
         retention = [s["retention"] for s in syms]
         assert retention == sorted(retention, reverse=True), "symmetries not ranked by retention"
     else:

@@ -339,16 +339,15 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   // A candidate worth composing with others: a partial symmetry (one that fixes a region, say
   // swaps the arms only) composed with another (the legs only) can give the global one.
   auto composable = [&](const Candidate& c) { return c.score <= options.max_score && !is_identity(c.signs); };
-  // Eligible candidates first. Refined maps: the lowest distortion first (the closest to an
-  // isometry), or without it the highest retention (the closest to commuting with the Laplacian,
-  // as an isometry does); their scores are near 0 for every good one, too close to tell a
-  // symmetry of the whole shape from one of its smooth part only.
+  // Eligible candidates first. Refined maps: the highest retention first (the closest to
+  // commuting with the Laplacian, as an isometry does); their scores are near 0 for every good
+  // one, too close to tell a symmetry of the whole shape from one of its smooth part only. Not
+  // the lowest distortion: maps that swap the arms but fix much of the rest measured lower
+  // distortions than the left-right map on 3 of 60 FAUST meshes, and lower retentions.
   auto better = [&](const Candidate& a, const Candidate& b) {
     if (eligible(a) != eligible(b)) return eligible(a);
     const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
     if (ra != rb) return ra;
-    if (ra && measured && (a.distortion >= 0) != (b.distortion >= 0)) return a.distortion >= 0;
-    if (ra && measured && a.distortion != b.distortion) return a.distortion < b.distortion;
     if (ra && a.retention != b.retention) return a.retention > b.retention;
     return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
   };

@@ -113,8 +113,8 @@ using QueryMapDistortion = std::function<double(const Eigen::VectorXi& image)>;
 // signature: #V x d; weights: per-vertex areas (sum 1); queries: the vertices the sums run over.
 // eigenbasis (#V x K, A-orthonormal) and eigenvalues (K): non-constant eigenpairs, ascending,
 // repeated ones included, for the map refinement and the retention check; empty to skip both.
-// distortion: measures refined maps that pass the other gates, which are then gated and ranked
-// by it (the lowest first); empty: gated by coordinate score and retention, ranked by retention.
+// distortion: measures refined maps that pass the other gates, which are then gated by it
+// (empty: by coordinate score); refined maps are ranked by retention.
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
                                   const std::vector<int>& queries, const DetectionOptions& options,
                                   const Eigen::MatrixXd& eigenbasis = {}, const Eigen::VectorXd& eigenvalues = {},
