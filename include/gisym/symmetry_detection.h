@@ -46,8 +46,9 @@ struct DetectionOptions {
   // The first this many signature coordinates are searched exhaustively (2^n sequences) for
   // seeds, which sign refinement then extends to all d coordinates. 0 turns seeding off.
   int seed_dims = 8;
-  // How many of the best seeds are refined.
-  int seed_count = 6;
+  // How many of the best seeds are refined (TOSCA-5k under Belkin-Sun-Wang, ranked first: 76.5%
+  // with 6, 80.4% with 12, for 0.4 s more per 5k mesh; FAUST, SCAPE and TOSCA hires unchanged).
+  int seed_count = 12;
   // The screening sums (E_i, E_ij, seeds, the exhaustive search) use nearest neighbours up to
   // (1 + this) times too far: far cheaper for the far-off queries of wrong sequences. Final
   // scores and maps are exact.
