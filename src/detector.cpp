@@ -169,7 +169,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   const Eigen::Index null = report.null_eigenvalues;
   const Eigen::Index basis_size = std::max<Eigen::Index>(std::min<Eigen::Index>(o.refine_basis, evecs.cols()) - null, 0);
   const Eigen::MatrixXd basis = evecs.middleCols(null, basis_size);
-  // The geodesic distortion gates and ranks the refined maps, which are known on the queries
+  // The geodesic distortion gates the refined maps, which are known on the queries
   // only: its sample vertices are queries. One instance, so its distance fields serve the
   // reported maps too.
   auto among_queries = [&](int count) {

@@ -327,12 +327,14 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
 
   const bool refining = options.refine_candidates > 0 && eigenbasis.cols() > 0;
   const bool measured = refining && static_cast<bool>(distortion);
-  auto passes_first_gates = [&](const Candidate& c) {
-    return c.score <= options.max_score && c.fixed <= options.max_fixed_share;
+  // Every gate but the last (distortion or coordinate score): only candidates that pass these
+  // are worth a distortion, which costs shortest-path fields.
+  auto passes_other_gates = [&](const Candidate& c) {
+    if (c.score > options.max_score || c.fixed > options.max_fixed_share) return false;
+    return !refining || (c.functional_map.size() > 0 && c.retention >= options.min_retention);
   };
   auto eligible = [&](const Candidate& c) {
-    if (!passes_first_gates(c)) return false;
-    if (refining && (c.functional_map.size() == 0 || c.retention < options.min_retention)) return false;
+    if (!passes_other_gates(c)) return false;
     if (measured) return c.distortion >= 0 && c.distortion <= options.max_distortion;
     return c.coordinate_score <= options.max_coordinate_score;
   };
@@ -386,7 +388,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
       rounds.first = first;
       refined.push_back(scorer.refined(c, rounds));
       Candidate& r = refined.back();
-      if (measured && passes_first_gates(r) && r.retention >= options.min_retention) r.distortion = distortion(r.query_map);
+      if (measured && passes_other_gates(r)) r.distortion = distortion(r.query_map);
     }
   };
   if (refining) {

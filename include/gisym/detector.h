@@ -55,7 +55,7 @@ struct DetectOptions {
   int search_points = 10000;
   // The sums of sections 4-4.2 run over at most this many (evenly strided) of those vertices.
   int samples = 2000;
-  // The geodesic distortion of each refined candidate (which gates and ranks them) and of each
+  // The geodesic distortion of each refined candidate (which gates them) and of each
   // reported symmetry is measured from this many source vertices (evenly strided among the
   // `samples`; 0: not measured, and refined maps are gated by coordinate score and retention) ...
   int distortion_sources = 12;

@@ -70,7 +70,7 @@ struct DetectionOptions {
   // eigenfunctions instead of refinement.first (0: once only). A few functions recover maps from
   // rough starts; more keep maps whose leading eigenfunctions mix. Either alone lost TOSCA-5k
   // meshes the other found (from 4: cat0, horse5 under Belkin-Sun-Wang; from 10: 5 of 26 under
-  // cotan); the distortion then picks the better map.
+  // cotan); the gates and the retention ranking then choose between the two maps.
   int refine_restart = 10;
 };
 
