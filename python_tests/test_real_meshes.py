@@ -10,12 +10,13 @@ Criterion: at least 2/3 of the sampled meshes pass (a faithful implementation of
 paper is not perfect on near-isometric poses). The per-mesh numbers are printed.
 """
 
+import json
 import math
 
 import pytest
 
 from evaluate import RANKED_FIRST_MEDIAN, evaluate_mesh
-from gisym_io import data_dir, read_index
+from gisym_io import data_dir, read_index, run_gisym
 
 pytestmark = pytest.mark.data
 
@@ -97,15 +98,11 @@ def test_bunny_has_no_symmetry(gisym_bin, data_dir, tmp_path, lap):
     is the real-world false positive to avoid: its best refined self-maps measured a geodesic
     distortion of 0.043-0.07 * sqrt(area), under the 0.07 gate, but a retention of only
     0.41-0.47, under the 0.5 gate. Nothing may be reported."""
-    import json
-    import subprocess
-
     mesh = data_dir / "classic" / "bunny.off"
     if not mesh.is_file():
         pytest.skip("%s not found" % mesh)
     out = tmp_path / "bunny"
-    p = subprocess.run([str(gisym_bin), "detect", str(mesh), "-o", str(out), "--quiet", "--laplacian", lap],
-                       capture_output=True, text=True, timeout=300)
+    p = run_gisym(["detect", mesh, "-o", out, "--quiet", "--laplacian", lap], binary=gisym_bin, timeout=300)
     assert p.returncode == 0, p.stderr
     rep = json.loads((out / "report.json").read_text())
     assert rep["symmetries"] == [], "the bunny got %d symmetries: %s" % (
