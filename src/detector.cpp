@@ -103,20 +103,24 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
 
   // Refuse now, not when the allocator gives out, a problem that would not fit.
   const int n = static_cast<int>(V.rows());
-  int count = std::min(std::max({o.eigenpairs, o.dims + 2, o.refine_basis}), n - 1);
-  report.memory = estimate_memory(V, F, o.laplacian == LaplacianKind::Belkin, o.belkin_hs, o.belkin_rho,
-                                  o.belkin_geodesic, count);
+  const bool belkin = o.laplacian == LaplacianKind::Belkin;
+  // Under Belkin-Sun-Wang the maps are refined in the cotangent eigenbasis (refine_laplacian), and
+  // the Belkin-Sun-Wang solve needs only the signature's eigenpairs.
+  const bool cotan_refinement = belkin && o.refine_laplacian == RefineLaplacian::Cotan && o.refine_basis > 1;
+  int count = std::min(std::max({o.eigenpairs, o.dims + 2, cotan_refinement ? 0 : o.refine_basis}), n - 1);
+  const int cotan_count = cotan_refinement ? std::min(o.refine_basis, n - 1) : 0;
+  report.memory = estimate_memory(V, F, belkin, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, count + cotan_count);
   if (report.memory.total > static_cast<double>(o.max_memory))
     throw Error(ErrorKind::Computation, path + ": needs an estimated " + format_size(report.memory.total) +
                                             " of memory, more than --max-memory " + format_size(static_cast<double>(o.max_memory)));
   timer.done("memory estimate");
 
   // 2. Laplacian.
-  progress("Laplacian (" + std::string(o.laplacian == LaplacianKind::Belkin ? "belkin" : "cotan") + ") on " +
+  progress("Laplacian (" + std::string(belkin ? "belkin" : "cotan") + ") on " +
            std::to_string(V.rows()) + " vertices");
   Eigen::SparseMatrix<double> K;
   Eigen::VectorXd A;
-  if (o.laplacian == LaplacianKind::Belkin)
+  if (belkin)
     belkin_laplacian(V, F, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, K, A);
   else
     cotan_laplacian(V, F, K, A);
@@ -125,14 +129,20 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
 
   // 3. Spectrum: more eigenpairs while fewer than d non-repeated ones are found.
   Eigen::MatrixXd evecs;
+  CotanSpectrum cotan;  // the refinement's basis under Belkin-Sun-Wang, and LOBPCG's start
+  if (cotan_refinement) {
+    progress("eigensolve: " + std::to_string(cotan_count) + " cotangent eigenpairs (the refinement's basis)");
+    cotan = cotan_spectrum(V, F, cotan_count, o.shift);
+  }
   const bool preconditioned =
-      o.laplacian == LaplacianKind::Belkin &&
+      belkin &&
       (o.belkin_eigensolver == BelkinEigensolver::Preconditioned ||
        (o.belkin_eigensolver == BelkinEigensolver::Auto && K.nonZeros() > o.belkin_direct_nonzeros));
   for (;;) {
     progress("eigensolve: " + std::to_string(count) + " eigenpairs");
     if (preconditioned) {
-      belkin_spectrum(V, F, K, A, o.belkin_hs, count, o.shift, report.eigenvalues, evecs, &report.spectrum);
+      belkin_spectrum(V, F, K, A, o.belkin_hs, count, o.shift, report.eigenvalues, evecs, &report.spectrum,
+                      cotan_refinement ? &cotan : nullptr);
     } else {
       laplace_spectrum(K, A, count, o.shift, report.eigenvalues, evecs, &report.spectrum);
     }
@@ -163,12 +173,15 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   Eigen::VectorXd point_areas(m);
   for (int r = 0; r < m; ++r) point_areas[r] = A[points[static_cast<size_t>(r)]];
   const std::vector<int> queries = sample_vertices(m, o.samples);  // positions in `points`
-  // The refinement basis: the first refine_basis eigenpairs, the null ones (constant per part)
-  // left out: every map keeps them.
+  // The refinement basis: the first refine_basis eigenpairs (the signature's, or the cotangent
+  // ones), the null ones (constant per part) left out: every map keeps them.
   report.null_eigenvalues = null_eigenvalues(report.eigenvalues);
-  const Eigen::Index null = report.null_eigenvalues;
-  const Eigen::Index basis_size = std::max<Eigen::Index>(std::min<Eigen::Index>(o.refine_basis, evecs.cols()) - null, 0);
-  const Eigen::MatrixXd basis = evecs.middleCols(null, basis_size);
+  const Eigen::VectorXd& basis_values = cotan_refinement ? cotan.values : report.eigenvalues;
+  const Eigen::MatrixXd& basis_vectors = cotan_refinement ? cotan.vectors : evecs;
+  const Eigen::Index null = null_eigenvalues(basis_values);
+  const Eigen::Index basis_size =
+      std::max<Eigen::Index>(std::min<Eigen::Index>(o.refine_basis, basis_vectors.cols()) - null, 0);
+  const Eigen::MatrixXd basis = basis_vectors.middleCols(null, basis_size);
   // The geodesic distortion gates the refined maps, which are known on the queries
   // only: its sample vertices are queries. One instance, so its distance fields serve the
   // reported maps too.
@@ -188,7 +201,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
       return geodesic(map);
     };
   report.detection = detect_symmetries(rows_at(s), point_areas, queries, o.detection, rows_at(basis),
-                                       report.eigenvalues.segment(null, basis_size), query_map_distortion);
+                                       basis_values.segment(null, basis_size), query_map_distortion);
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.

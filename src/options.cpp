@@ -160,6 +160,14 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  }},
       GISYM_INT("refine-basis", refine_basis, 0, 100000,
                  "eigenfunctions the maps are refined in, ZoomOut-style (0: the paper's nearest-neighbour map)"),
+      OptionSpec{"refine-laplacian", "cotan|signature",
+                 "Laplacian of the refinement's eigenfunctions: cotangent, or the signature's own",
+                 [](const DetectOptions& o) { return std::string(o.refine_laplacian == RefineLaplacian::Cotan ? "cotan" : "signature"); },
+                 [](DetectOptions& o, const std::string& v) {
+                   if (v == "cotan") o.refine_laplacian = RefineLaplacian::Cotan;
+                   else if (v == "signature") o.refine_laplacian = RefineLaplacian::Signature;
+                   else throw std::invalid_argument("expected cotan or signature, got '" + v + "'");
+                 }},
       GISYM_INT("refine-candidates", detection.refine_candidates, 0, 1000,
                  "best distinct candidates whose maps are refined and scored again (0: no refinement)"),
       GISYM_INT("refine-first", detection.refinement.first, 2, 100000, "eigenfunctions of the refinement's first round"),

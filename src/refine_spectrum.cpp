@@ -149,19 +149,27 @@ void refine_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd
   }
 }
 
+CotanSpectrum cotan_spectrum(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int count, double shift) {
+  CotanSpectrum c;
+  cotan_laplacian(V, F, c.K, c.A);
+  laplace_spectrum(c.K, c.A, count, shift, c.values, c.vectors);
+  return c;
+}
+
 void belkin_spectrum(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::SparseMatrix<double>& K,
                      const Eigen::VectorXd& A, double hs, int count, double shift, Eigen::VectorXd& evals,
-                     Eigen::MatrixXd& evecs, SpectrumInfo* info) {
+                     Eigen::MatrixXd& evecs, SpectrumInfo* info, const CotanSpectrum* cotan) {
   constexpr int guard = 5;  // extra block vectors: the last wanted pairs converge faster
   constexpr double mass_weight = 0.75, tolerance = 5e-4;  // fewest iterations measured near 0.75
-  Eigen::SparseMatrix<double> cotan;
-  Eigen::VectorXd same_areas;  // the same lumped areas as A
-  cotan_laplacian(V, F, cotan, same_areas);
-  Eigen::VectorXd start_values;
-  Eigen::MatrixXd start;
-  laplace_spectrum(cotan, A, std::min<int>(count + guard, static_cast<int>(K.rows()) - 1), shift, start_values, start);
+  const int starts = std::min<int>(count + guard, static_cast<int>(K.rows()) - 1);
+  CotanSpectrum own;
+  if (!cotan || cotan->vectors.cols() < starts) {
+    own = cotan_spectrum(V, F, starts, shift);
+    cotan = &own;
+  }
   const double h = belkin_kernel_width(V, F, hs);
-  refine_spectrum(K, A, cotan, shift, mass_weight * h * h / 4, start, count, tolerance, evals, evecs, info);
+  refine_spectrum(K, A, cotan->K, shift, mass_weight * h * h / 4, cotan->vectors.leftCols(starts), count, tolerance,
+                  evals, evecs, info);
 }
 
 }  // namespace gisym

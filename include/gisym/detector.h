@@ -17,6 +17,7 @@ namespace gisym {
 
 enum class LaplacianKind { Belkin, Cotan };
 enum class BelkinEigensolver { Auto, Preconditioned, Direct };
+enum class RefineLaplacian { Cotan, Signature };
 
 // Every field is an option of `gisym detect`; its default is defined here and nowhere else.
 struct DetectOptions {
@@ -64,9 +65,15 @@ struct DetectOptions {
   // On a mesh of several connected components, use the largest (by area) and map the other
   // vertices to themselves; without it such a mesh is refused.
   bool largest_component = false;
-  // The maps are refined in the first this many eigenfunctions (the constant one included;
-  // computed along with the signature's); 0 or 1: no refinement, the paper's nearest-neighbour maps.
+  // The maps are refined in the first this many eigenfunctions (the constant one included);
+  // 0 or 1: no refinement, the paper's nearest-neighbour maps.
   int refine_basis = 60;
+  // ... of this Laplacian: the cotangent one, or the signature's own (the same under --laplacian
+  // cotan). The Belkin-Sun-Wang kernel smooths the higher eigenfunctions the refinement needs
+  // (its eigenvalues saturate near 4 / h^2); refined in the cotangent basis, the Belkin-Sun-Wang
+  // symmetries of TOSCA's posed animals were right on 86% of them instead of 80%. It also spares
+  // the Belkin-Sun-Wang solve all but the signature's eigenpairs.
+  RefineLaplacian refine_laplacian = RefineLaplacian::Cotan;
   // Also write symmetry-<k>.ply: the mesh with per-vertex colours that v and its image share.
   bool colored = false;
   // Refuse, before the big allocations, a mesh whose estimated peak memory (estimate_memory())

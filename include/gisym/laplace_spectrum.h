@@ -35,15 +35,26 @@ void refine_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd
                      const Eigen::SparseMatrix<double>& P, double shift, double mass_weight, const Eigen::MatrixXd& X0, int count,
                      double tolerance, Eigen::VectorXd& evals, Eigen::MatrixXd& evecs, SpectrumInfo* info = nullptr);
 
+// The `count` smallest eigenpairs of the cotangent Laplacian of V, F (cotan_laplacian(), then
+// laplace_spectrum()) and the Laplacian itself: the start and preconditioner of belkin_spectrum(),
+// and the basis the maps are refined in (DetectOptions::refine_laplacian).
+struct CotanSpectrum {
+  Eigen::SparseMatrix<double> K;
+  Eigen::VectorXd A, values;
+  Eigen::MatrixXd vectors;
+};
+CotanSpectrum cotan_spectrum(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int count, double shift);
+
 // The smallest eigenpairs of a Belkin-Sun-Wang K (from belkin_laplacian(V, F, hs, ...), areas A)
 // without factoring it: refine_spectrum() from `count` + 5 cotangent eigenvectors, preconditioned
 // by (K_cotan - shift A)^-1 + 0.75 t A^-1, t = h^2 / 4 its heat-kernel time (its eigenvalues
 // saturate near 1/t where the cotangent ones keep growing), until the estimated eigenvector
 // error is below 5e-4. Measured against laplace_spectrum() on K (tests/unit_tests.cpp checks it):
 // eigenvalues within 1e-4 relative, eigenvectors of non-repeated eigenvalues within 1e-5 in
-// 1 - |<phi, phi_direct>_A|. Outputs as laplace_spectrum().
+// 1 - |<phi, phi_direct>_A|. Outputs as laplace_spectrum(). `cotan`: cotan_spectrum(V, F, ...)
+// when the caller has it (used if it holds at least count + 5 pairs; else computed here).
 void belkin_spectrum(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::SparseMatrix<double>& K,
                      const Eigen::VectorXd& A, double hs, int count, double shift, Eigen::VectorXd& evals,
-                     Eigen::MatrixXd& evecs, SpectrumInfo* info = nullptr);
+                     Eigen::MatrixXd& evecs, SpectrumInfo* info = nullptr, const CotanSpectrum* cotan = nullptr);
 
 }  // namespace gisym
