@@ -276,3 +276,24 @@ def test_detection_on_a_vertex_subsample(gisym_bin, cases, tmp_path, lap):
     assert outputs.maps, "no symmetry found on a subsample of %d of %d vertices" % (n // 3, n)
     share = case.share_within(outputs.maps[0], "x_mirror")
     assert share >= MIN_SHARE, "symmetry-0 on a subsample: %.3f of vertices within %.2f" % (share, TOL)
+
+
+@pytest.mark.parametrize("refine", ["cotan", "signature"])
+def test_belkin_refined_in_either_basis(detect, gisym_bin, cases, tmp_path, refine):
+    """Under Belkin-Sun-Wang the maps are refined in the cotangent eigenbasis by default
+    (--refine-laplacian cotan), and then the Belkin-Sun-Wang solve computes only the signature's
+    --eigenpairs; with `signature` it computes the refinement's --refine-basis eigenpairs as
+    well. Either way the bent body's symmetry must come out right."""
+    case = cases["bent_body"]
+    n = len(case.shape.V)
+    out = tmp_path / "out"
+    res = run_gisym(["detect", case.path, "-o", out, "--quiet", "--refine-laplacian", refine], timeout=300)
+    assert res.returncode == 0, res.stderr
+    outputs = validate_outputs(out, n, len(case.shape.F))
+    rep = outputs.report
+    assert rep["options"]["laplacian"] == "belkin" and rep["options"]["refine-laplacian"] == refine
+    wanted = rep["options"]["eigenpairs"] if refine == "cotan" else rep["options"]["refine-basis"]
+    assert len(rep["eigenvalues"]) == wanted, (len(rep["eigenvalues"]), wanted)
+    assert outputs.maps and outputs.report["symmetries"][0]["refined"]
+    share = case.share_within(outputs.maps[0], "x_mirror")
+    assert share >= MIN_SHARE, "refined in the %s basis: %.3f of vertices within %.2f" % (refine, share, TOL)
