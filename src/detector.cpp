@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "gisym/correspondence.h"
 #include "gisym/error.h"
@@ -109,7 +110,11 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   const bool cotan_refinement = belkin && o.refine_laplacian == RefineLaplacian::Cotan && o.refine_basis > 1;
   int count = std::min(std::max({o.eigenpairs, o.dims + 2, cotan_refinement ? 0 : o.refine_basis}), n - 1);
   const int cotan_count = cotan_refinement ? std::min(o.refine_basis, n - 1) : 0;
-  report.memory = estimate_memory(V, F, belkin, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, count + cotan_count);
+  const long direct_nonzeros = o.belkin_eigensolver == BelkinEigensolver::Direct           ? std::numeric_limits<long>::max()
+                               : o.belkin_eigensolver == BelkinEigensolver::Preconditioned ? -1
+                                                                                           : o.belkin_direct_nonzeros;
+  report.memory = estimate_memory(V, F, belkin, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, direct_nonzeros, count,
+                                  cotan_count);
   if (report.memory.total > static_cast<double>(o.max_memory))
     throw Error(ErrorKind::Computation, path + ": needs an estimated " + format_size(report.memory.total) +
                                             " of memory, more than --max-memory " + format_size(static_cast<double>(o.max_memory)));

@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <vector>
 
 #include "gisym/edge_graph.h"
+#include "gisym/error.h"
 #include "gisym/nearest_neighbors.h"
 
 namespace gisym {
@@ -86,38 +88,71 @@ void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double
   const double h = belkin_kernel_width(V, F, hs);
   const double scale = 4.0 / (M_PI * h * h * h * h);
 
-  // The upper triangle (j > i), row by row straight into compressed storage: no triplets, no
-  // per-vertex neighbour lists (at a million vertices those cost gigabytes). Row i's search alone
-  // decides the pair (i, j > i); the diagonal (its row's first entry) is filled in at the end.
+  // Row i's search alone decides the pairs (i, j > i). The rows' upper triangles go into blocks
+  // of rows (no triplets, no per-vertex neighbour lists, and no vector of every pair regrown by
+  // doubling: at a million vertices those cost gigabytes), then straight into K's compressed
+  // columns, each block freed once copied. Peak: K and the blocks, about 18 bytes a non-zero.
+  struct Block {
+    std::vector<int> ends, columns;  // per row, the end of its entries; their columns (j > i)
+    std::vector<double> weights;
+  };
+  constexpr int block_rows = 4096;
   const Eigen::Index n = V.rows();
-  std::vector<int> offsets{0}, columns;
-  std::vector<double> values;
+  std::vector<Block> blocks(static_cast<size_t>((n + block_rows - 1) / block_rows));
   Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(n);
-  std::vector<std::pair<int, double>> row;  // (j, d_ij) for j > i, d_ij < rho * h
+  std::vector<int> counts(static_cast<size_t>(n), 1);  // per column: the diagonal, and ...
+  std::vector<std::pair<int, double>> row;              // (j, d_ij) for j > i, d_ij < rho * h
   std::vector<int> all(static_cast<size_t>(n));
   std::iota(all.begin(), all.end(), 0);
   visit_belkin_neighbours(V, F, rho * h, geodesic, all, [&](size_t k, const std::vector<std::pair<int, double>>& near) {
     const int i = static_cast<int>(k);
+    Block& block = blocks[k / block_rows];
     row.clear();
-    for (const auto& [j, d] : near)
-      if (j > i) row.emplace_back(j, d);
+    if (A[i] > 0)  // an unreferenced vertex has no area and no interaction
+      for (const auto& [j, d] : near)
+        if (j > i && A[j] > 0) row.emplace_back(j, d);
     std::sort(row.begin(), row.end());
-    columns.push_back(i);
-    values.push_back(0.0);
     for (const auto& [j, d] : row) {
-      if (A[i] == 0 || A[j] == 0) continue;  // an unreferenced vertex has no area and no interaction
       const double w = std::exp(-d * d / (h * h)) * scale * (A[i] * A[j]);
-      columns.push_back(j);
-      values.push_back(-w);
+      block.columns.push_back(j);
+      block.weights.push_back(w);
       diagonal[i] += w;
       diagonal[j] += w;
+      ++counts[k];                       // ... (j, i) in column i, below the diagonal,
+      ++counts[static_cast<size_t>(j)];  // ... and (i, j) in column j, above it
     }
-    offsets.push_back(static_cast<int>(columns.size()));
+    block.ends.push_back(static_cast<int>(block.columns.size()));
   });
-  for (Eigen::Index i = 0; i < n; ++i) values[static_cast<size_t>(offsets[static_cast<size_t>(i)])] = diagonal[i];
-  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> upper(
-      n, n, static_cast<Eigen::Index>(values.size()), offsets.data(), columns.data(), values.data());
-  K = upper.selfadjointView<Eigen::Upper>();
+  // Column c, rows ascending: (r, c) for r < c from the rows before c, then the diagonal and row
+  // c's own (c, j > c) mirrored. Visiting the rows in order appends each column's entries sorted.
+  K.resize(n, n);
+  long total = 0;
+  for (const int c : counts) total += c;
+  if (total > std::numeric_limits<int>::max())
+    throw computation_error("laplacian", "the Belkin-Sun-Wang matrix would have more than 2^31 non-zeros");
+  K.resizeNonZeros(static_cast<Eigen::Index>(total));
+  int* outer = K.outerIndexPtr();
+  outer[0] = 0;
+  for (Eigen::Index c = 0; c < n; ++c) outer[c + 1] = outer[c] + counts[static_cast<size_t>(c)];
+  std::vector<int> next(outer, outer + n);  // per column, where its next entry goes
+  int* inner = K.innerIndexPtr();
+  double* value = K.valuePtr();
+  auto put = [&](int r, int c, double v) {
+    const int at = next[static_cast<size_t>(c)]++;
+    inner[at] = r;
+    value[at] = v;
+  };
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    int begin = 0;
+    for (size_t local = 0; local < blocks[b].ends.size(); ++local) {
+      const int i = static_cast<int>(b * block_rows + local), end = blocks[b].ends[local];
+      put(i, i, diagonal[i]);
+      for (int e = begin; e < end; ++e) put(blocks[b].columns[static_cast<size_t>(e)], i, -blocks[b].weights[static_cast<size_t>(e)]);
+      for (int e = begin; e < end; ++e) put(i, blocks[b].columns[static_cast<size_t>(e)], -blocks[b].weights[static_cast<size_t>(e)]);
+      begin = end;
+    }
+    blocks[b] = Block();  // freed
+  }
 }
 
 void cotan_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, Eigen::SparseMatrix<double>& K,

@@ -15,9 +15,30 @@
 
 namespace gisym {
 
+namespace {
+
+// A shift-invert solve for `count` eigenpairs around a supernodal Cholesky factorisation of a
+// matrix of `nonzeros` (both triangles): the fill of nested dissection on a surface,
+// nnz(L) ~ 0.25 nnz(K) log2(pi n / row), and the bytes at its peak: the matrix and its shifted
+// copy (12 bytes a non-zero each), CHOLMOD's permuted lower triangle (6), the factor (8 bytes a
+// non-zero, a quarter more for the supernodes' padding), Spectra's Lanczos basis (ncv vectors)
+// and three copies of the eigenvectors.
+struct DirectSolve {
+  double factor_nonzeros, bytes;
+};
+DirectSolve direct_solve(double n, double nonzeros, int count) {
+  const double row = std::max(1.0, nonzeros / n);
+  const double factor = std::min(n * (n + 1) / 2, 0.25 * nonzeros * std::max(1.0, std::log2(M_PI * n / row)));
+  const double ncv = std::min(n, std::max(2.0 * count + 1, count + 20.0));
+  return {factor, 30 * nonzeros + 10 * factor + 8 * n * (ncv + 3.0 * count)};
+}
+
+}  // namespace
+
 MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool belkin, double hs,
-                               double rho, bool geodesic, int eigenpairs) {
+                               double rho, bool geodesic, long direct_nonzeros, int eigenpairs, int basis_pairs) {
   const double n = static_cast<double>(V.rows()), faces = static_cast<double>(F.rows());
+  const double cotan_nonzeros = n + 3 * faces;  // the diagonal and each of the ~3F/2 edges twice
   MemoryEstimate e;
   if (belkin) {
     const std::vector<int> rows = sample_vertices(static_cast<int>(V.rows()), 256);
@@ -25,22 +46,32 @@ MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
     double reached = 0;
     for (const auto& row : belkin_neighbours(V, F, rho * h, geodesic, rows)) reached += static_cast<double>(row.size());
     e.laplacian_nonzeros = reached * n / static_cast<double>(rows.size());
-    // Neighbour lists (16 bytes an entry, and the slack of vectors grown by doubling: 20),
-    // triplets (16), and setFromTriplets' two copies (12 each).
-    e.assembly = 60 * e.laplacian_nonzeros;
+    // K (12 bytes a non-zero) and the blocks of upper triangles it is copied from (6, up to
+    // twice that while a block grows).
+    e.assembly = 24 * e.laplacian_nonzeros;
   } else {
-    e.laplacian_nonzeros = n + 3 * faces;  // the diagonal and each of the ~3F/2 edges twice
+    e.laplacian_nonzeros = cotan_nonzeros;
     // 12 triplets a face (16 bytes each), setFromTriplets' copy of them all (12) and the result (12).
     e.assembly = 12 * (16 + 12) * faces + 12 * e.laplacian_nonzeros;
   }
-  const double row = std::max(1.0, e.laplacian_nonzeros / n);
-  e.factor_nonzeros = std::min(n * (n + 1) / 2, 0.25 * e.laplacian_nonzeros * std::max(1.0, std::log2(M_PI * n / row)));
-  // Spectra's Lanczos basis (ncv vectors) and three copies of the eigenvectors.
-  const double ncv = std::min(n, std::max(2.0 * eigenpairs + 1, eigenpairs + 20.0));
-  const double eigenvectors = 8 * n * (ncv + 3.0 * eigenpairs);
-  // K and its shifted copy (12 bytes a nonzero), CHOLMOD's permuted lower triangle (6), and the
-  // supernodal factor (8 bytes a nonzero, a quarter more for the supernodes' padding).
-  e.solve = 30 * e.laplacian_nonzeros + 10 * e.factor_nonzeros + eigenvectors;
+  // The cotangent eigenvectors computed besides the signature's: the refinement's basis, and
+  // LOBPCG's start.
+  const bool preconditioned = belkin && e.laplacian_nonzeros > static_cast<double>(direct_nonzeros);
+  const int cotan_pairs = preconditioned ? std::max(eigenpairs + 5, basis_pairs) : basis_pairs;
+  const DirectSolve cotan = direct_solve(n, cotan_nonzeros, cotan_pairs);
+  const double cotan_vectors = 8 * n * cotan_pairs;
+  if (preconditioned) {
+    // K (12 bytes a non-zero) throughout; first the cotangent solve, then LOBPCG: about 18
+    // blocks of eigenpairs + 5 vectors, beside the cotangent Laplacian and its factor.
+    e.factor_nonzeros = cotan.factor_nonzeros;
+    const double lobpcg = 18 * 8 * n * (eigenpairs + 5.0) + 30 * cotan_nonzeros + 10 * cotan.factor_nonzeros;
+    e.solve = 12 * e.laplacian_nonzeros + std::max(cotan.bytes, cotan_vectors + lobpcg);
+  } else {
+    const DirectSolve own = direct_solve(n, e.laplacian_nonzeros, eigenpairs);
+    e.factor_nonzeros = own.factor_nonzeros;
+    // The cotangent solve runs beside K.
+    e.solve = basis_pairs > 0 ? std::max(12 * e.laplacian_nonzeros + cotan.bytes, cotan_vectors + own.bytes) : own.bytes;
+  }
   const double process = 12.0 * (1 << 20);      // code, libraries, and allocator arenas
   const double mesh = 200 * n + 120 * faces;   // the input as read, validated, and its processed copy
   e.total = process + mesh + std::max(e.assembly, e.solve);

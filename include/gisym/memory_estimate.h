@@ -10,20 +10,23 @@ namespace gisym {
 // The model's inputs and its answer, in bytes (the report records them).
 struct MemoryEstimate {
   double laplacian_nonzeros = 0;  // of K, both triangles and the diagonal
-  double factor_nonzeros = 0;     // of the Cholesky factor L of K - shift * M (fill included)
-  double assembly = 0;            // building K: neighbour lists, triplets, two sparse copies
-  double solve = 0;               // the eigensolve: K, its shifted copy, CHOLMOD's copy and L, Lanczos basis
+  double factor_nonzeros = 0;     // of the Cholesky factor L of K - shift * M (fill included), or of the
+                                  // cotangent Laplacian's where K is not factored (LOBPCG)
+  double assembly = 0;            // building K
+  double solve = 0;               // the eigensolves: matrices, factors, Lanczos bases, eigenvectors, LOBPCG's blocks
   double total = 0;               // process + mesh + the larger of assembly and solve
 };
 
 // Estimates the peak resident memory of detecting the symmetries of V (#V x 3, area 1), F
-// (#F x 3) with `eigenpairs` eigenpairs and the Belkin-Sun-Wang Laplacian of kernel width
+// (#F x 3) with `eigenpairs` eigenpairs of the Belkin-Sun-Wang Laplacian of kernel width
 // hs * mean edge and cut-off rho * h (`belkin`; its nonzeros are counted exactly on a strided
-// subsample of 256 rows) or the cotangent one (`belkin` false: 7 nonzeros a row). The factor's
-// fill follows nested dissection on a surface, nnz(L) ~ 0.25 nnz(K) log2(pi #V / row), fitted on
-// meshes of 5k and 60k vertices (see README.md, "Resource limits", for its accuracy).
+// subsample of 256 rows; factored when it has at most `direct_nonzeros` of them, else solved
+// by LOBPCG from cotangent eigenvectors) or of the cotangent one (`belkin` false: 7 nonzeros a
+// row), and `basis_pairs` cotangent eigenpairs besides (the refinement's basis; 0: none).
+// Factors' fill follows nested dissection on a surface, nnz(L) ~ 0.25 nnz(K) log2(pi #V / row),
+// fitted on meshes of 5k and 60k vertices (README.md, "Resource limits", gives its accuracy).
 MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool belkin, double hs,
-                               double rho, bool geodesic, int eigenpairs);
+                               double rho, bool geodesic, long direct_nonzeros, int eigenpairs, int basis_pairs);
 
 // The default of --max-memory: 80% of the physical memory, or of the cgroup's memory limit
 // where that is lower (a container's).
