@@ -58,12 +58,6 @@ Eigen::VectorXi sample_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& 
   return image;
 }
 
-std::vector<int> every_vertex(int n) {
-  std::vector<int> all(static_cast<size_t>(n));
-  for (int v = 0; v < n; ++v) all[static_cast<size_t>(v)] = v;
-  return all;
-}
-
 }  // namespace
 
 RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const std::vector<int>& on,
@@ -81,22 +75,63 @@ Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C
   return sample_map(basis, C, on, static_cast<int>(C.cols()));
 }
 
-Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, double epsilon) {
-  const std::vector<int> all = every_vertex(static_cast<int>(basis.rows()));
+Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const EdgeGraph& graph,
+                                        const std::vector<int>& starts, double epsilon) {
+  const Eigen::Index n = basis.rows();
   const int K = static_cast<int>(basis.cols());
-  const NearestNeighbors tree(basis_rows(basis, all, K));
-  Eigen::VectorXi image;
-  Eigen::VectorXd d2;
-  tree.nearest(basis_rows(basis, all, K, &C), image, d2, epsilon);
+  const RowMatrix rows = basis;
+  const NearestNeighbors tree(basis_rows(basis, starts, K));
+  Eigen::VectorXi image(n);
+  constexpr Eigen::Index block = 1 << 16;  // queries at a time, so that they are never all held
+  // Descents from this many of the nearest starts, the best kept. On SHREC'10's 60k-vertex
+  // mesh 1 gave 91% of the vertices the exact nearest and a mean pair error 5% higher; 4 gave
+  // 97% and the exact search's mean error; 8, 98.5%.
+  constexpr int descents = 4;
+  for (Eigen::Index first = 0; first < n; first += block) {
+    const Eigen::Index count = std::min(block, n - first);
+    const RowMatrix queries = rows.middleRows(first, count) * C;
+    Eigen::MatrixXi nearest;
+    tree.nearest(queries, descents, nearest, epsilon);
+    for (Eigen::Index r = 0; r < count; ++r) {
+      int image_r = -1;
+      double image_d = 0;
+      for (Eigen::Index c = 0; c < nearest.cols(); ++c) {
+        int u = starts[static_cast<size_t>(nearest(r, c))];
+        double best = (rows.row(u) - queries.row(r)).squaredNorm();
+        // Downhill to the nearest of the one ring, then of the two ring (the embedding's
+        // distance ripples at the scale of an edge).
+        for (bool moved = true; moved;) {
+          moved = false;
+          int next = u;
+          const auto [begin, end] = graph.neighbours(u);
+          for (const int* w = begin; w != end; ++w) {
+            const double d = (rows.row(*w) - queries.row(r)).squaredNorm();
+            if (d < best) best = d, next = *w, moved = true;
+          }
+          if (!moved)
+            for (const int* w = begin; w != end; ++w) {
+              const auto [begin2, end2] = graph.neighbours(*w);
+              for (const int* x = begin2; x != end2; ++x) {
+                const double d = (rows.row(*x) - queries.row(r)).squaredNorm();
+                if (d < best) best = d, next = *x, moved = true;
+              }
+            }
+          u = next;
+        }
+        if (image_r < 0 || best < image_d) image_r = u, image_d = best;
+      }
+      image[first + r] = image_r;
+    }
+  }
   return image;
 }
 
-Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const Eigen::VectorXi& map,
-                                    const MapRefinementOptions& options) {
+Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const EdgeGraph& graph,
+                                    const Eigen::VectorXi& map, const MapRefinementOptions& options) {
   const std::vector<int> on = sample_vertices(static_cast<int>(basis.rows()), options.samples);
   Eigen::VectorXi image(static_cast<Eigen::Index>(on.size()));
   for (size_t r = 0; r < on.size(); ++r) image[static_cast<Eigen::Index>(r)] = map[on[r]];
-  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options).C, options.epsilon);
+  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options).C, graph, on, options.epsilon);
 }
 
 }  // namespace gisym

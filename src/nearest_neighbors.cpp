@@ -2,6 +2,9 @@
 
 #include <flann/flann.hpp>
 
+#include <algorithm>
+#include <vector>
+
 namespace gisym {
 
 struct NearestNeighbors::Impl {
@@ -19,24 +22,45 @@ struct NearestNeighbors::Impl {
 NearestNeighbors::NearestNeighbors(const RowMatrix& points) : impl_(std::make_unique<Impl>(points)) {}
 NearestNeighbors::~NearestNeighbors() = default;
 
-void NearestNeighbors::nearest(const RowMatrix& queries, Eigen::VectorXi& index,
-                               Eigen::VectorXd& squared_distance, double epsilon) const {
+namespace {
+
+// FLANN's k nearest points of every query: idx and dist (squared), k per query, nearest first.
+void search(flann::Index<flann::L2<double>>& index, const RowMatrix& queries, size_t k, double epsilon,
+            std::vector<size_t>& idx, std::vector<double>& dist) {
   const size_t m = static_cast<size_t>(queries.rows());
-  index.resize(queries.rows());
-  squared_distance.resize(queries.rows());
+  idx.resize(m * k);
+  dist.resize(m * k);
   if (m == 0) return;
-  const size_t k = 1;
-  std::vector<size_t> idx(m * k);
-  std::vector<double> dist(m * k);
   flann::Matrix<double> q(const_cast<double*>(queries.data()), m, static_cast<size_t>(queries.cols()));
   flann::Matrix<size_t> idx_m(idx.data(), m, k);
   flann::Matrix<double> dist_m(dist.data(), m, k);
   flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, static_cast<float>(epsilon), true);
-  impl_->index.knnSearch(q, idx_m, dist_m, k, params);
-  for (size_t r = 0; r < m; ++r) {
-    index[static_cast<Eigen::Index>(r)] = static_cast<int>(idx[r * k]);
-    squared_distance[static_cast<Eigen::Index>(r)] = dist[r * k];
+  index.knnSearch(q, idx_m, dist_m, k, params);
+}
+
+}  // namespace
+
+void NearestNeighbors::nearest(const RowMatrix& queries, Eigen::VectorXi& index,
+                               Eigen::VectorXd& squared_distance, double epsilon) const {
+  std::vector<size_t> idx;
+  std::vector<double> dist;
+  search(impl_->index, queries, 1, epsilon, idx, dist);
+  index.resize(queries.rows());
+  squared_distance.resize(queries.rows());
+  for (Eigen::Index r = 0; r < queries.rows(); ++r) {
+    index[r] = static_cast<int>(idx[static_cast<size_t>(r)]);
+    squared_distance[r] = dist[static_cast<size_t>(r)];
   }
+}
+
+void NearestNeighbors::nearest(const RowMatrix& queries, int k, Eigen::MatrixXi& index, double epsilon) const {
+  const size_t kk = static_cast<size_t>(std::min<Eigen::Index>(k, impl_->points.rows()));
+  std::vector<size_t> idx;
+  std::vector<double> dist;
+  search(impl_->index, queries, kk, epsilon, idx, dist);
+  index.resize(queries.rows(), static_cast<Eigen::Index>(kk));
+  for (Eigen::Index r = 0; r < queries.rows(); ++r)
+    for (size_t c = 0; c < kk; ++c) index(r, static_cast<Eigen::Index>(c)) = static_cast<int>(idx[static_cast<size_t>(r) * kk + c]);
 }
 
 void NearestNeighbors::within(const RowMatrix& queries, double radius,

@@ -175,7 +175,7 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  "eigenfunctions of the first round of each candidate's second refinement (0: refined once)"),
       GISYM_INT("refine-step", detection.refinement.step, 1, 100000, "eigenfunctions added per refinement round"),
       GISYM_REAL("refine-epsilon", detection.refinement.epsilon, 0, 10,
-                 "refined maps of every vertex: images up to 1+X times farther than the nearest (0: exact)"),
+                 "refined maps of every vertex: the kd-tree's starts up to 1+X times farther than the nearest (0: exact)"),
       GISYM_INT("max-symmetries", detection.max_symmetries, 1, 1000, "most symmetries reported"),
       GISYM_INT("seed-dims", detection.seed_dims, 0, 16, "leading coordinates searched exhaustively for seeds (0: off)"),
       GISYM_INT("seed-count", detection.seed_count, 1, 1000, "best seeds refined"),

@@ -20,6 +20,11 @@ class EdgeGraph {
   // Edge-path distances from `source` to every vertex (infinity where unreachable).
   Eigen::VectorXd distances(int source) const;
 
+  // The vertices joined to v by an edge: [first, second).
+  std::pair<const int*, const int*> neighbours(int v) const {
+    return {neighbours_.data() + offsets_[static_cast<size_t>(v)], neighbours_.data() + offsets_[static_cast<size_t>(v) + 1]};
+  }
+
  private:
   std::vector<int> offsets_, neighbours_;  // compressed adjacency
   std::vector<double> lengths_;

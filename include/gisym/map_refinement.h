@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "gisym/edge_graph.h"
+
 namespace gisym {
 
 struct MapRefinementOptions {
@@ -16,8 +18,9 @@ struct MapRefinementOptions {
   // The rounds run on this many (evenly strided) vertices; only the last one maps every vertex.
   int samples = 2000;
   // The map of every vertex is found in dozens of dimensions, where exact kd-tree search is slow:
-  // each image may be up to (1 + this) times farther than the nearest (0: exact). The rounds on
-  // the samples are exact.
+  // its kd-tree's answers may be up to (1 + this) times farther than the nearest (0: exact),
+  // before the descent along the edges (map_from_functional_map()). The rounds on the samples
+  // are exact.
   double epsilon = 0.5;
 };
 
@@ -42,12 +45,20 @@ RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A,
 // vertex u of `on` whose first k basis values are nearest to those of on[r] times C.
 Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on);
 
-// The point map of every vertex under the functional map C (K x K): T(v) = the vertex u whose
-// Phi(u) is nearest to Phi(v) C, up to (1 + epsilon) times farther.
-Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, double epsilon);
+// The point map of every vertex under the functional map C (K x K): T(v) = a vertex u whose
+// Phi(u) is nearest to Phi(v) C. First the 4 nearest among the vertices `starts` (a kd-tree, up
+// to (1 + epsilon) times farther than the nearest), then from each downhill along the mesh's
+// edges (`graph`: the one ring, then the two ring) while a vertex is nearer; the nearest of these
+// local minima. With `starts` every vertex this is the kd-tree's answer or nearer; with a
+// subsample, the exact nearest for 97% of the vertices on a 60k-vertex mesh, at a cost that
+// grows with #V (a kd-tree among all vertices in dozens of dimensions grew 40x from 160k to
+// 1.28M vertices).
+Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const EdgeGraph& graph,
+                                        const std::vector<int>& starts, double epsilon);
 
-// Both in one: refines the self-map `map` (#V; map[v] = T(v)) and returns the refined map (#V).
-Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const Eigen::VectorXi& map,
-                                    const MapRefinementOptions& options = {});
+// Both in one: refines the self-map `map` (#V; map[v] = T(v)) of the mesh whose edges are
+// `graph` and returns the refined map (#V).
+Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const EdgeGraph& graph,
+                                    const Eigen::VectorXi& map, const MapRefinementOptions& options = {});
 
 }  // namespace gisym

@@ -22,6 +22,10 @@ class NearestNeighbors {
   void nearest(const RowMatrix& queries, Eigen::VectorXi& index, Eigen::VectorXd& squared_distance,
                double epsilon = 0) const;
 
+  // For each row r of `queries`: the indices of its k nearest points, nearest first, in
+  // index.row(r) (fewer columns if there are fewer points).
+  void nearest(const RowMatrix& queries, int k, Eigen::MatrixXi& index, double epsilon = 0) const;
+
   // All points within `radius` (Euclidean) of row q of `queries`, for every q: neighbours[q].
   void within(const RowMatrix& queries, double radius, std::vector<std::vector<int>>& neighbours) const;
 
