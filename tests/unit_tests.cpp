@@ -1,5 +1,6 @@
 // C++ unit tests of gisym's stages, run by ctest (scripts/test). No framework: each check prints
 // its name and the numbers it compared, and any failure makes the program exit non-zero.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -10,6 +11,8 @@
 #include "gisym/correspondence.h"
 #include "gisym/laplace_spectrum.h"
 #include "gisym/laplacian.h"
+#include "gisym/map_refinement.h"
+#include "gisym/nearest_neighbors.h"
 #include "gisym/negative_eigenfunctions.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/sign_sequence.h"
@@ -182,6 +185,48 @@ void test_negative_eigenfunctions() {
 
 }  // namespace
 
+// NearestNeighbors' k nearest against a brute-force scan, and the correspondences' descent along
+// the edges: under the identity functional map every vertex's nearest is itself, and the descent
+// from the nearest of a tenth of the vertices must reach it.
+void test_correspondence_search() {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  icosphere(4, V, F);  // 2562 vertices
+  V = V * Eigen::Vector3d(1.0, 0.7, 0.45).asDiagonal();
+  V /= std::sqrt(gisym::surface_area(V, F));
+  Eigen::SparseMatrix<double> K;
+  Eigen::VectorXd A, values;
+  Eigen::MatrixXd vectors;
+  gisym::cotan_laplacian(V, F, K, A);
+  gisym::laplace_spectrum(K, A, 31, -1e-2, values, vectors);
+  const Eigen::MatrixXd basis = vectors.rightCols(30);
+
+  const gisym::RowMatrix points = basis.topRows(500), queries = basis.bottomRows(50);
+  const gisym::NearestNeighbors tree(points);
+  Eigen::MatrixXi knn;
+  tree.nearest(queries, 4, knn);
+  int agree = 0;
+  for (Eigen::Index q = 0; q < queries.rows(); ++q) {
+    std::vector<std::pair<double, int>> all;
+    for (Eigen::Index p = 0; p < points.rows(); ++p) all.emplace_back((points.row(p) - queries.row(q)).squaredNorm(), static_cast<int>(p));
+    std::sort(all.begin(), all.end());
+    bool same = true;
+    for (int c = 0; c < 4; ++c) same = same && knn(q, c) == all[static_cast<size_t>(c)].second;
+    agree += same;
+  }
+  check(knn.cols() == 4 && agree == queries.rows(),
+        "k nearest: the 4 nearest of " + std::to_string(agree) + " of 50 queries equal a brute-force scan's");
+
+  std::vector<int> starts;
+  for (int v = 0; v < V.rows(); v += 10) starts.push_back(v);
+  const Eigen::VectorXi image =
+      gisym::map_from_functional_map(basis, Eigen::MatrixXd::Identity(30, 30), gisym::EdgeGraph(V, F), starts, 0.5);
+  int fixed = 0;
+  for (Eigen::Index v = 0; v < image.size(); ++v) fixed += image[v] == v;
+  check(fixed == image.size(), "correspondences: under C = I, " + std::to_string(fixed) + " of " +
+                                   std::to_string(image.size()) + " vertices reach themselves from a tenth of them");
+}
+
 int main() {
   test_non_repeated();
   test_signature();
@@ -200,6 +245,7 @@ int main() {
       },
       0.05);
   test_belkin_spectrum();
+  test_correspondence_search();
   std::printf("%d passed, %d failed\n", checks - failures, failures);
   return failures == 0 ? 0 : 1;
 }
