@@ -7,7 +7,6 @@
 #include <limits>
 
 #include "gisym/correspondence.h"
-#include "gisym/edge_graph.h"
 #include "gisym/error.h"
 #include "gisym/geodesic_distortion.h"
 #include "gisym/laplacian.h"
@@ -211,7 +210,6 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.
-  const EdgeGraph graph(V, F);  // the refined maps' descent from the nearest of the points
   for (const int k : report.detection.symmetries) {
     const Candidate& c = report.detection.candidates[static_cast<size_t>(k)];
     Symmetry sym;
@@ -223,7 +221,8 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     sym.retention = c.retention;
     sym.refined = c.functional_map.size() > 0;
     const Eigen::VectorXi local = c.functional_map.size() > 0
-                                      ? map_from_functional_map(basis, c.functional_map, graph, points, o.detection.refinement.epsilon)
+                                      ? map_from_functional_map(basis, c.functional_map, geodesic.graph(), points,
+                                                                o.detection.refinement.epsilon)
                                       : symmetry_correspondence(s, c.signs);
     sym.map = Eigen::VectorXi::LinSpaced(V_in.rows(), 0, static_cast<int>(V_in.rows()) - 1);
     for (Eigen::Index v = 0; v < local.size(); ++v) sym.map[to_input[v]] = to_input[local[v]];

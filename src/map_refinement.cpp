@@ -98,23 +98,22 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
       for (Eigen::Index c = 0; c < nearest.cols(); ++c) {
         int u = starts[static_cast<size_t>(nearest(r, c))];
         double best = (rows.row(u) - queries.row(r)).squaredNorm();
+        int next = u;
+        bool moved = true;
+        const auto consider = [&](int x) {
+          const double d = (rows.row(x) - queries.row(r)).squaredNorm();
+          if (d < best) best = d, next = x, moved = true;
+        };
         // Downhill to the nearest of the one ring, then of the two ring (the embedding's
         // distance ripples at the scale of an edge).
-        for (bool moved = true; moved;) {
+        while (moved) {
           moved = false;
-          int next = u;
           const auto [begin, end] = graph.neighbours(u);
-          for (const int* w = begin; w != end; ++w) {
-            const double d = (rows.row(*w) - queries.row(r)).squaredNorm();
-            if (d < best) best = d, next = *w, moved = true;
-          }
+          for (const int* w = begin; w != end; ++w) consider(*w);
           if (!moved)
             for (const int* w = begin; w != end; ++w) {
               const auto [begin2, end2] = graph.neighbours(*w);
-              for (const int* x = begin2; x != end2; ++x) {
-                const double d = (rows.row(*x) - queries.row(r)).squaredNorm();
-                if (d < best) best = d, next = *x, moved = true;
-              }
+              for (const int* x = begin2; x != end2; ++x) consider(*x);
             }
           u = next;
         }

@@ -98,14 +98,20 @@ void test_sphere_spectrum(const std::string& name,
             std::to_string(kept.size()) + " kept)");
 }
 
+// An ellipsoid of distinct axes (mostly non-repeated eigenvalues), 2562 vertices, scaled to area 1
+// as the detector scales every mesh.
+void area_one_ellipsoid(Eigen::MatrixXd& V, Eigen::MatrixXi& F) {
+  icosphere(4, V, F);
+  V = V * Eigen::Vector3d(1.0, 0.7, 0.45).asDiagonal();
+  V /= std::sqrt(gisym::surface_area(V, F));
+}
+
 // The preconditioned Belkin-Sun-Wang eigensolver against the direct one on an ellipsoid (distinct
 // axes: mostly non-repeated eigenvalues), at the detector's defaults (area 1, shift -1e-2).
 void test_belkin_spectrum() {
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
-  icosphere(4, V, F);  // 2562 vertices
-  V = V * Eigen::Vector3d(1.0, 0.7, 0.45).asDiagonal();
-  V /= std::sqrt(gisym::surface_area(V, F));
+  area_one_ellipsoid(V, F);
   Eigen::SparseMatrix<double> K;
   Eigen::VectorXd A;
   gisym::belkin_laplacian(V, F, 2.0, 3.0, true, K, A);
@@ -191,9 +197,7 @@ void test_negative_eigenfunctions() {
 void test_correspondence_search() {
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
-  icosphere(4, V, F);  // 2562 vertices
-  V = V * Eigen::Vector3d(1.0, 0.7, 0.45).asDiagonal();
-  V /= std::sqrt(gisym::surface_area(V, F));
+  area_one_ellipsoid(V, F);
   Eigen::SparseMatrix<double> K;
   Eigen::VectorXd A, values;
   Eigen::MatrixXd vectors;

@@ -17,6 +17,8 @@ class GeodesicDistortion {
   GeodesicDistortion(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, std::vector<int> sources,
                      std::vector<int> targets);
   double operator()(const Eigen::VectorXi& map);
+  // The mesh's edge graph the distances run on.
+  const EdgeGraph& graph() const { return graph_; }
 
  private:
   const Eigen::VectorXd& field(int source);
