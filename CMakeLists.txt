@@ -50,6 +50,7 @@ add_library(gisym SHARED
   src/negative_eigenfunctions.cpp
   src/symmetry_detection.cpp
   src/correspondence.cpp
+  src/orientation_features.cpp
   src/map_refinement.cpp
   src/geodesic_distortion.cpp
   src/detector.cpp

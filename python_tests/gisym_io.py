@@ -49,7 +49,8 @@ REPORT_TOP_KEYS = ("status", "mesh", "options", "eigenvalues", "repeated", "eige
 EIGENFUNCTION_KEYS = ("index", "eigenvalue", "E", "E_normalized", "negative")
 CANDIDATE_KEYS = ("sign_sequence", "score", "energy", "source", "kept")
 SYMMETRY_KEYS = ("id", "file", "sign_sequence", "energy", "score", "fixed_share",
-                 "involution_share")
+                 "involution_share", "orientation")
+ORIENTATIONS = ("reflection", "rotation", "not compared")
 OPTION_KEYS = ("laplacian", "eigenpairs", "dims", "repeat-tol", "negative-threshold",
                "coupling-threshold", "max-score", "max-symmetries", "largest-component",
                "exhaustive")
@@ -146,15 +147,20 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
         assert len(h["sign_sequence"]) == n_dims, \
             "sign sequence length %d, %d eigenfunctions" % (len(h["sign_sequence"]), n_dims)
         assert abs(float(h["score"]) - s["score"]) <= 1e-6 * max(1.0, abs(s["score"]))
+        assert s["orientation"] in ORIENTATIONS and h["orientation"] == s["orientation"], \
+            (s["orientation"], h.get("orientation"))
         assert len(m) == n_vertices, "%s: %d map lines for %d vertices" % (p.name, len(m), n_vertices)
         assert m.min() >= 0 and m.max() < n_vertices, "%s: index out of range" % p.name
     measured = [rep["candidates"][s["candidate"]]["distortion"] for s in syms]
-    if syms and all(s["refined"] for s in syms):  # refined maps: the highest retention first
-        if rep["options"]["distortion-sources"] > 0:  # ... each within max-distortion
+    if syms and all(s["refined"] for s in syms):  # refined maps: reflections first, then the
+        if rep["options"]["distortion-sources"] > 0:  # highest retention; each within max-distortion
             assert 0 <= max(measured) <= rep["options"]["max-distortion"] + 1e-12, \
                 "kept symmetry above max-distortion: %s" % measured
         retention = [s["retention"] for s in syms]
-        assert retention == sorted(retention, reverse=True), "symmetries not ranked by retention"
+        gap = rep["options"]["max-retention-gap"]
+        assert min(retention) >= max(retention) - gap - 1e-12, "a symmetry outside the retention gap"
+        order = [(ORIENTATIONS.index(s["orientation"]), -s["retention"]) for s in syms]
+        assert order == sorted(order), "symmetries not ranked reflections first, then by retention"
     else:
         scores = [s["score"] for s in syms]
         assert scores == sorted(scores) or rep["options"].get("rank", "score") != "score", \

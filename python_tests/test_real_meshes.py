@@ -107,3 +107,23 @@ def test_bunny_has_no_symmetry(gisym_bin, data_dir, tmp_path, lap):
     rep = json.loads((out / "report.json").read_text())
     assert rep["symmetries"] == [], "the bunny got %d symmetries: %s" % (
         len(rep["symmetries"]), [(s["sign_sequence"], s["distortion"], s["retention"]) for s in rep["symmetries"]])
+
+
+def test_orientation_separates_mirror_from_half_turn(gisym_bin, data_dir, tmp_path):
+    """FAUST's pose 8 (faust_6890/tr_reg_028: one arm reaching forward): the left-right mirror
+    and a half-turn of the torso negate the same leading eigenfunctions, and without the
+    orientation term (--orientation-functions 0) the refined symmetry-0 mixed the two: 44% of
+    the ground-truth pairs within 0.05 * sqrt(area), median error 0.064. With it, symmetry-0
+    must be the mirror: a reflection, at least 85% of the pairs within 0.05 (measured: 89%)."""
+    mesh = data_dir / "faust_6890" / "tr_reg_028.ply"
+    sym = data_dir / "faust_6890" / "tr_reg_028.sym.txt"
+    if not mesh.is_file() or not sym.is_file():
+        pytest.skip("%s or its ground truth not found" % mesh)
+    r = evaluate_mesh(mesh, sym, tmp_path / "pose8", timeout=300, binary=gisym_bin)
+    assert r["ok"], r["error"]
+    assert r["n_symmetries"] >= 1, "no symmetry reported"
+    rep = json.loads((tmp_path / "pose8" / "report.json").read_text())
+    print("tr_reg_028: symmetry-0 %s, median %.3f, within 0.05: %.1f%%"
+          % (rep["symmetries"][0]["orientation"], r["median0"], 100 * r["within05"]))
+    assert rep["symmetries"][0]["orientation"] == "reflection"
+    assert r["within05"] >= 0.85, "symmetry-0: %.1f%% of pairs within 0.05" % (100 * r["within05"])

@@ -151,10 +151,15 @@ def test_two_symmetries_and_composition(detect, cases, lap):
     for g, v in table.items():
         assert max(v) >= MIN_SHARE, "%s not among the outputs (best share %.3f)" % (g, max(v))
     assert max(v[0] for v in table.values()) >= MIN_SHARE, "symmetry-0 is none of the three"
-    for g, v in table.items():
-        k = int(np.argmax(v))
+    best = {g: int(np.argmax(v)) for g, v in table.items()}
+    for g, k in best.items():
         inv = case.involution_share(out.maps[k])
         assert inv >= MIN_SHARE, "%s (symmetry-%d) is not an involution: %.3f" % (g, k, inv)
+    # The mirrors reverse orientation and the half-turn keeps it: the report says which, and the
+    # reflections come first (the paper's Female: left-right, front-back, then their composition).
+    kinds = {g: out.symmetries[k]["orientation"] for g, k in best.items()}
+    assert kinds == {"x_mirror": "reflection", "y_mirror": "reflection", "xy_half_turn": "rotation"}, kinds
+    assert best["xy_half_turn"] > max(best["x_mirror"], best["y_mirror"]), best
 
 
 @pytest.mark.parametrize("lap", LAPLACIANS)

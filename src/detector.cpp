@@ -10,6 +10,7 @@
 #include "gisym/error.h"
 #include "gisym/geodesic_distortion.h"
 #include "gisym/laplacian.h"
+#include "gisym/orientation_features.h"
 #include "gisym/restricted_signature.h"
 
 namespace gisym {
@@ -205,8 +206,14 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
         map[points[static_cast<size_t>(queries[r])]] = points[static_cast<size_t>(image[static_cast<Eigen::Index>(r)])];
       return geodesic(map);
     };
+  // Orientation features of the refinement basis (on the whole mesh: they need its triangles).
+  OrientationFeatures orientation;
+  if (basis_size > 0 && o.detection.orientation_functions >= 2)
+    orientation = orientation_features(V, F, basis, o.detection.orientation_functions);
+  OrientationFeatures orientation_at_points{rows_at(orientation.values), orientation.functions};
   report.detection = detect_symmetries(rows_at(s), point_areas, queries, o.detection, rows_at(basis),
-                                       basis_values.segment(null, basis_size), query_map_distortion);
+                                       basis_values.segment(null, basis_size), query_map_distortion,
+                                       orientation.functions >= 2 ? &orientation_at_points : nullptr);
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.
@@ -220,9 +227,10 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     sym.consistency = c.consistency;
     sym.retention = c.retention;
     sym.refined = c.functional_map.size() > 0;
+    sym.orientation = c.orientation;
     const Eigen::VectorXi local = c.functional_map.size() > 0
                                       ? map_from_functional_map(basis, c.functional_map, geodesic.graph(), points,
-                                                                o.detection.refinement.epsilon)
+                                                                o.detection.refinement.epsilon, {&orientation, c.orientation})
                                       : symmetry_correspondence(s, c.signs);
     sym.map = Eigen::VectorXi::LinSpaced(V_in.rows(), 0, static_cast<int>(V_in.rows()) - 1);
     for (Eigen::Index v = 0; v < local.size(); ++v) sym.map[to_input[v]] = to_input[local[v]];

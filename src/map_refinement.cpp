@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <numeric>
 
 #include "gisym/nearest_neighbors.h"
 #include "gisym/symmetry_detection.h"
@@ -21,37 +22,50 @@ Eigen::MatrixXd functional_map(const Eigen::MatrixXd& basis, const Eigen::Vector
     P.row(i) = (A[on[r]] / total) * basis.row(on[r]).head(k);
     Q.row(i) = basis.row(image[i]).head(k);
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(P.transpose() * Q, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(P.transpose() * Q, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose();
 }
 
-// Rows of the first k basis functions at `vertices`, times C when given.
+// Rows of the first k basis functions at `vertices`, times C when given; then, when the
+// orientation term is active, the orientation features (times their transform under C).
 RowMatrix basis_rows(const Eigen::MatrixXd& basis, const std::vector<int>& vertices, int k,
-                     const Eigen::MatrixXd* C = nullptr) {
-  RowMatrix rows(static_cast<Eigen::Index>(vertices.size()), k);
+                     const Eigen::MatrixXd* C = nullptr, const Orientation& orientation = {}) {
+  const bool oriented = orientation.active(k);
+  const Eigen::Index extra = oriented ? orientation.features->values.cols() : 0;
+  RowMatrix rows(static_cast<Eigen::Index>(vertices.size()), k + extra);
+  Eigen::MatrixXd G;
+  if (oriented && C) G = orientation_transform(*C, orientation.features->functions, orientation.sign);
   for (size_t r = 0; r < vertices.size(); ++r) {
-    if (C) rows.row(static_cast<Eigen::Index>(r)) = basis.row(vertices[r]).head(k) * *C;
-    else rows.row(static_cast<Eigen::Index>(r)) = basis.row(vertices[r]).head(k);
+    const Eigen::Index i = static_cast<Eigen::Index>(r);
+    if (C) rows.row(i).head(k) = basis.row(vertices[r]).head(k) * *C;
+    else rows.row(i).head(k) = basis.row(vertices[r]).head(k);
+    if (!oriented) continue;
+    if (C) rows.row(i).tail(extra) = orientation.features->values.row(vertices[r]) * G;
+    else rows.row(i).tail(extra) = orientation.features->values.row(vertices[r]);
   }
   return rows;
 }
 
 // map_among with the first k basis functions: all pairs at once (|a|^2 - 2 a.b + |b|^2 as one
 // matrix product per block of rows), faster than a kd-tree among a few thousand points in dozens
-// of dimensions.
-Eigen::VectorXi sample_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on, int k) {
-  const RowMatrix targets = basis_rows(basis, on, k), queries = basis_rows(basis, on, k, &C);
-  const Eigen::VectorXd target_norms = targets.rowwise().squaredNorm();
+// of dimensions. In single precision, twice as fast: the values are O(1) and their nearest
+// neighbours' distances differ far above float's rounding.
+Eigen::VectorXi sample_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on, int k,
+                           const Orientation& orientation) {
+  using FloatRows = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const FloatRows targets = basis_rows(basis, on, k, nullptr, orientation).cast<float>(),
+                  queries = basis_rows(basis, on, k, &C, orientation).cast<float>();
+  const Eigen::VectorXf target_norms = targets.rowwise().squaredNorm();
   const Eigen::Index m = targets.rows(), block = 256;
   Eigen::VectorXi image(m);
+  Eigen::MatrixXf dot(m, block);  // column r: the targets' products with query start + r
   for (Eigen::Index start = 0; start < m; start += block) {
     const Eigen::Index rows = std::min(block, m - start);
     // Squared distances up to each query's own |a|^2, which does not change its nearest point.
-    Eigen::MatrixXd dot(m, rows);  // column r: the targets' products with query start + r
-    dot.noalias() = targets * queries.middleRows(start, rows).transpose();
+    dot.leftCols(rows).noalias() = targets * queries.middleRows(start, rows).transpose();
     for (Eigen::Index r = 0; r < rows; ++r) {
       Eigen::Index best = 0;
-      (target_norms - 2.0 * dot.col(r)).minCoeff(&best);
+      (target_norms - 2.0f * dot.col(r)).minCoeff(&best);
       image[start + r] = on[static_cast<size_t>(best)];
     }
   }
@@ -61,26 +75,29 @@ Eigen::VectorXi sample_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& 
 }  // namespace
 
 RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const std::vector<int>& on,
-                         const Eigen::VectorXi& image, const MapRefinementOptions& options) {
+                         const Eigen::VectorXi& image, const MapRefinementOptions& options, const Orientation& orientation) {
   const int K = static_cast<int>(basis.cols());
   RefinedMap refined{image, {}};
   for (int k = std::min(std::max(options.first, 1), K);; k = std::min(k + std::max(options.step, 1), K)) {
     refined.C = functional_map(basis, A, on, refined.image, k);
     if (k == K) return refined;
-    refined.image = sample_map(basis, refined.C, on, k);
+    refined.image = sample_map(basis, refined.C, on, k, orientation);
   }
 }
 
-Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on) {
-  return sample_map(basis, C, on, static_cast<int>(C.cols()));
+Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on,
+                          const Orientation& orientation) {
+  return sample_map(basis, C, on, static_cast<int>(C.cols()), orientation);
 }
 
 Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const EdgeGraph& graph,
-                                        const std::vector<int>& starts, double epsilon) {
+                                        const std::vector<int>& starts, double epsilon, const Orientation& orientation) {
   const Eigen::Index n = basis.rows();
   const int K = static_cast<int>(basis.cols());
-  const RowMatrix rows = basis;
-  const NearestNeighbors tree(basis_rows(basis, starts, K));
+  std::vector<int> all(static_cast<size_t>(n));
+  std::iota(all.begin(), all.end(), 0);
+  const RowMatrix rows = basis_rows(basis, all, K, nullptr, orientation);
+  const NearestNeighbors tree(basis_rows(basis, starts, K, nullptr, orientation));
   Eigen::VectorXi image(n);
   constexpr Eigen::Index block = 1 << 16;  // queries at a time, so that they are never all held
   // Descents from this many of the nearest starts, the best kept. On SHREC'10's 60k-vertex
@@ -89,7 +106,9 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
   constexpr int descents = 4;
   for (Eigen::Index first = 0; first < n; first += block) {
     const Eigen::Index count = std::min(block, n - first);
-    const RowMatrix queries = rows.middleRows(first, count) * C;
+    std::vector<int> block_vertices(static_cast<size_t>(count));
+    std::iota(block_vertices.begin(), block_vertices.end(), static_cast<int>(first));
+    const RowMatrix queries = basis_rows(basis, block_vertices, K, &C, orientation);
     Eigen::MatrixXi nearest;
     tree.nearest(queries, descents, nearest, epsilon);
     for (Eigen::Index r = 0; r < count; ++r) {
@@ -126,11 +145,13 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
 }
 
 Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const EdgeGraph& graph,
-                                    const Eigen::VectorXi& map, const MapRefinementOptions& options) {
+                                    const Eigen::VectorXi& map, const MapRefinementOptions& options,
+                                    const Orientation& orientation) {
   const std::vector<int> on = sample_vertices(static_cast<int>(basis.rows()), options.samples);
   Eigen::VectorXi image(static_cast<Eigen::Index>(on.size()));
   for (size_t r = 0; r < on.size(); ++r) image[static_cast<Eigen::Index>(r)] = map[on[r]];
-  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options).C, graph, on, options.epsilon);
+  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options, orientation).C, graph, on,
+                                 options.epsilon, orientation);
 }
 
 }  // namespace gisym

@@ -52,6 +52,9 @@ std::string ints(const std::vector<int>& v) {
 
 std::string boolean(bool b) { return b ? "true" : "false"; }
 
+// Candidate::orientation in words.
+std::string orientation_word(int sign) { return sign < 0 ? "reflection" : sign > 0 ? "rotation" : "not compared"; }
+
 // Writes every file under a temporary name first, then renames them all: an I/O failure leaves
 // no half-written file under a final name.
 void write_all(const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
@@ -170,7 +173,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
   j << "  \"candidates\": " << array(r.detection.candidates, [](const Candidate& c) {
     return "{\"sign_sequence\": " + quote(to_string(c.signs)) + ", \"source\": " + quote(c.source) +
            ", \"energy\": " + num(c.energy) + ", \"identity_energy\": " + num(c.identity) + ", \"score\": " + num(c.score) +
-           ", \"consistency\": " + num(c.consistency) + ", \"fixed_share\": " + num(c.fixed) + ", \"retention\": " + num(c.retention) + ", \"coordinate_score\": " + num(c.coordinate_score) + ", \"distortion\": " + num(c.distortion) + ", \"kept\": " + boolean(c.kept) + "}";
+           ", \"consistency\": " + num(c.consistency) + ", \"fixed_share\": " + num(c.fixed) + ", \"retention\": " + num(c.retention) + ", \"coordinate_score\": " + num(c.coordinate_score) + ", \"distortion\": " + num(c.distortion) + ", \"orientation\": " + quote(orientation_word(c.orientation)) + ", \"orientation_measure\": " + num(c.orientation_measure) + ", \"kept\": " + boolean(c.kept) + "}";
   }) << ",\n";
   size_t k = 0;
   j << "  \"symmetries\": " << array(r.symmetries, [&](const Symmetry& s) {
@@ -178,7 +181,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     return "{\"id\": " + std::to_string(id) + ", \"file\": " + quote(symmetry_file_name(id)) +
            ", \"candidate\": " + std::to_string(s.candidate) + ", \"sign_sequence\": " + quote(to_string(s.signs)) +
            ", \"energy\": " + num(s.energy) + ", \"score\": " + num(s.score) + ", \"consistency\": " + num(s.consistency) +
-           ", \"retention\": " + num(s.retention) + ", \"refined\": " + boolean(s.refined) + ", \"distortion\": " + num(s.distortion) + ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) + "}";
+           ", \"retention\": " + num(s.retention) + ", \"refined\": " + boolean(s.refined) + ", \"orientation\": " + quote(orientation_word(s.orientation)) + ", \"distortion\": " + num(s.distortion) + ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) + "}";
   }) << ",\n";
   j << "  \"timings\": {";
   first = true;
@@ -224,7 +227,8 @@ void write_outputs(const std::string& dir, const DetectReport& report, const Det
     const Symmetry& s = report.symmetries[k];
     std::ostringstream text;
     text << "# gisym symmetry map\n# mesh: " << report.mesh_path << "\n# symmetry: " << k
-         << "\n# sign_sequence: " << to_string(s.signs) << "\n# score: " << num(s.score)
+         << "\n# sign_sequence: " << to_string(s.signs) << "\n# orientation: " << orientation_word(s.orientation)
+         << "\n# score: " << num(s.score)
          << "\n# energy: " << num(s.energy) << "\n# vertices: " << s.map.size()
          << "\n# line i (after this header) holds the 0-based index of the image of vertex i\n";
     for (Eigen::Index i = 0; i < s.map.size(); ++i) text << s.map[i] << '\n';

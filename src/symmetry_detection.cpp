@@ -43,12 +43,13 @@ struct Scorer {
 
   const Eigen::MatrixXd& basis;
   const Eigen::VectorXd& basis_evals;
+  const OrientationFeatures* orientation;
 
   Scorer(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count,
-         const Eigen::MatrixXd& basis_, const Eigen::VectorXd& basis_evals_)
+         const Eigen::MatrixXd& basis_, const Eigen::VectorXd& basis_evals_, const OrientationFeatures* orientation_)
       : s(s_), w(w_), queries(q_), coarse_positions(sample_vertices(static_cast<int>(q_.size()), coarse_count)),
         coarse(subsample(q_, coarse_count)), tree(RowMatrix(s_)), basis(basis_),
-        basis_evals(basis_evals_) {}
+        basis_evals(basis_evals_), orientation(orientation_) {}
 
   // The map the signs induce on `on` (its nearest neighbours) and the squared distances.
   void induced_map(const SignSequence& signs, const std::vector<int>& on, Eigen::VectorXi& map,
@@ -181,19 +182,43 @@ struct Scorer {
   }
 
   // The candidate's map refined in the eigenbasis (the rounds on the coarse queries, then every
-  // query mapped among the queries), its signs read back from the refined map.
-  Candidate refined(const Candidate& c, const MapRefinementOptions& options) const {
+  // query mapped among the queries), as a map of orientation `sign` (-1 reverses, +1 preserves,
+  // 0 not compared), its signs read back from the refined map.
+  Candidate refined(const Candidate& c, const MapRefinementOptions& options, int sign) const {
     Eigen::VectorXi start(static_cast<Eigen::Index>(coarse.size()));
     for (size_t r = 0; r < coarse.size(); ++r) start[static_cast<Eigen::Index>(r)] = c.query_map[coarse_positions[r]];
-    RefinedMap r = refine_map_on(basis, w, coarse, start, options);
-    r.image = map_among(basis, r.C, queries);
+    const Orientation oriented{orientation, sign};
+    RefinedMap r = refine_map_on(basis, w, coarse, start, options, oriented);
+    r.image = map_among(basis, r.C, queries, oriented);
     const Eigen::VectorXd corr = correlations(r.image, queries);
     SignSequence signs(c.signs.size());
     for (size_t i = 0; i < signs.size(); ++i) signs[i] = corr[static_cast<Eigen::Index>(i)] < 0 ? -1 : 1;
     Candidate out = evaluate_map(signs, c.source + "+zoomout", r.image);
     out.score = functional_score(r.C, r.image);
+    if (orientation) {
+      out.orientation_measure = orientation_measure(r.C, r.image);
+      out.orientation = out.orientation_measure < 0 ? -1 : 1;
+    }
     out.functional_map = std::move(r.C);
     return out;
+  }
+
+  // How the map carries the orientation features, measured on the queries: the correlation of
+  // g o T with g G(C, +1) (orientation_transform), -1 for a reflection, +1 for a rotation. The
+  // refinement's orientation term only pulls towards its sign: a map the eigenfunctions fix
+  // clearly (an egg's half-turn) stays what it is.
+  double orientation_measure(const Eigen::MatrixXd& C, const Eigen::VectorXi& map) const {
+    const Eigen::MatrixXd G = orientation_transform(C, orientation->functions, 1);
+    double cross = 0, moved = 0, predicted = 0;
+    for (size_t r = 0; r < queries.size(); ++r) {
+      const int q = queries[r];
+      const Eigen::RowVectorXd carried = orientation->values.row(q) * G;
+      const auto image = orientation->values.row(map[static_cast<Eigen::Index>(r)]);
+      cross += w[q] * image.dot(carried);
+      moved += w[q] * image.squaredNorm();
+      predicted += w[q] * carried.squaredNorm();
+    }
+    return moved > 0 && predicted > 0 ? cross / std::sqrt(moved * predicted) : 0.0;
   }
 
   // The paper's normalised score with the sign flips generalised to the functional map C:
@@ -273,11 +298,12 @@ std::vector<int> sample_vertices(int n, int count) {
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
                                   const std::vector<int>& queries, const DetectionOptions& options,
                                   const Eigen::MatrixXd& eigenbasis, const Eigen::VectorXd& eigenvalues,
-                                  const QueryMapDistortion& distortion) {
+                                  const QueryMapDistortion& distortion, const OrientationFeatures* orientation) {
   DetectionResult result;
   const int d = static_cast<int>(signature.cols());
+  if (orientation && orientation->functions < 2) orientation = nullptr;
 
-  const Scorer scorer(signature, weights, queries, 1000, eigenbasis, eigenvalues);
+  const Scorer scorer(signature, weights, queries, 1000, eigenbasis, eigenvalues, orientation);
   const double eps = options.screening_epsilon;
 
   // Sections 4.1 and 4.2 (on the coarse queries): potentially negative eigenfunctions, coupling, groups.
@@ -345,16 +371,29 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   // commuting with the Laplacian, as an isometry does); their scores are near 0 for every good
   // one, too close to tell a symmetry of the whole shape from one of its smooth part only. Not
   // the lowest distortion: maps that swap the arms but fix much of the rest measured lower
-  // distortions than the left-right map on 3 of 60 FAUST meshes, and lower retentions.
-  auto better = [&](const Candidate& a, const Candidate& b) {
-    if (eligible(a) != eligible(b)) return eligible(a);
-    const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
-    if (ra != rb) return ra;
-    if (ra && a.retention != b.retention) return a.retention > b.retention;
-    return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
+  // distortions than the left-right map on 3 of 60 FAUST meshes, and lower retentions. But
+  // among the maps within max_retention_gap of the best retention, reflections before rotations:
+  // a bilateral shape's rotations are compositions of its reflections (the paper's Female), and
+  // a posed body's half-turn of the torso can keep a higher retention than its left-right mirror
+  // (FAUST's pose 8, faust_6890/tr_reg_028: 0.78 against 0.75), which it then hides as a
+  // worse version of the same symmetry (they agree on the limbs).
+  auto within_gap = [&](const std::vector<Candidate>& list) {
+    double top = -1;  // the best retention of an eligible refined map
+    for (const Candidate& c : list)
+      if (c.functional_map.size() > 0 && eligible(c)) top = std::max(top, c.retention);
+    return [&options, top](const Candidate& c) { return c.retention >= top - options.max_retention_gap; };
   };
   auto ranked = [&](std::vector<Candidate> list) {
-    std::stable_sort(list.begin(), list.end(), better);
+    const auto tier = within_gap(list);
+    std::stable_sort(list.begin(), list.end(), [&](const Candidate& a, const Candidate& b) {
+      if (eligible(a) != eligible(b)) return eligible(a);
+      const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
+      if (ra != rb) return ra;
+      if (ra && tier(a) != tier(b)) return tier(a);
+      if (ra && tier(a) && a.orientation != b.orientation) return a.orientation < b.orientation;
+      if (ra && a.retention != b.retention) return a.retention > b.retention;
+      return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
+    });
     return list;
   };
   // The first `count` candidates of `list` (ranked) whose maps differ from every earlier one's
@@ -383,12 +422,25 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   auto refine = [&](const Candidate& c) {
     std::vector<int> starts{options.refinement.first};
     if (options.refine_restart > 0 && options.refine_restart != options.refinement.first) starts.push_back(options.refine_restart);
+    // A refined map, its distortion measured if it passes the other gates.
+    const auto measure = [&](Candidate r) {
+      if (measured && passes_other_gates(r)) r.distortion = distortion(r.query_map);
+      return r;
+    };
     for (const int first : starts) {
       MapRefinementOptions rounds = options.refinement;
       rounds.first = first;
-      refined.push_back(scorer.refined(c, rounds));
-      Candidate& r = refined.back();
-      if (measured && passes_other_gates(r)) r.distortion = distortion(r.query_map);
+      Candidate r = measure(scorer.refined(c, rounds, 0));
+      // A map that is a symmetry already is refined again from its own map, with the orientation
+      // features as a reflection carries them, and replaced by the result if that is an eligible
+      // reflection: the term sharpens a symmetry (FAUST's pose 8: the left-right mirror out of a
+      // mixture with a half-turn of the torso), it never adds one. As extra candidates, pulled
+      // maps gave the Stanford bunny a reflection (retention 0.71, distortion 0.045).
+      if (orientation && eligible(r)) {
+        Candidate pulled = measure(scorer.refined(r, rounds, -1));
+        if (eligible(pulled) && pulled.orientation < 0) r = std::move(pulled);
+      }
+      refined.push_back(std::move(r));
     }
   };
   if (refining) {
@@ -413,13 +465,12 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   }
 
   result.candidates = current();
-  result.symmetries = distinct(result.candidates, options.max_symmetries, eligible, true);
-  if (refining && !result.symmetries.empty()) {
-    const double best = result.candidates[static_cast<size_t>(result.symmetries.front())].retention;
-    result.symmetries.erase(std::remove_if(result.symmetries.begin(), result.symmetries.end(), [&](int k) {
-      return result.candidates[static_cast<size_t>(k)].retention < best - options.max_retention_gap;
-    }), result.symmetries.end());
-  }
+  // Refined symmetries within max_retention_gap of the best retention only; the others are left
+  // out before the max_symmetries are picked, not after, so that they take no place.
+  const auto close_to_best = within_gap(result.candidates);
+  result.symmetries = distinct(result.candidates, options.max_symmetries, [&](const Candidate& c) {
+    return eligible(c) && (!refining || close_to_best(c));
+  }, true);
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
   if (refining)  // the unrefined pool too, for the report
     for (const Candidate& c : pool_list()) result.candidates.push_back(c);

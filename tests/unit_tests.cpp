@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "gisym/correspondence.h"
@@ -14,6 +15,7 @@
 #include "gisym/map_refinement.h"
 #include "gisym/nearest_neighbors.h"
 #include "gisym/negative_eigenfunctions.h"
+#include "gisym/orientation_features.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/sign_sequence.h"
 #include "gisym/validate_mesh.h"
@@ -106,6 +108,18 @@ void area_one_ellipsoid(Eigen::MatrixXd& V, Eigen::MatrixXi& F) {
   V /= std::sqrt(gisym::surface_area(V, F));
 }
 
+// The area-1 ellipsoid (V, F), its vertex areas A and its first `count` non-constant cotangent
+// eigenfunctions (#V x count, A-orthonormal).
+Eigen::MatrixXd ellipsoid_eigenbasis(int count, Eigen::MatrixXd& V, Eigen::MatrixXi& F, Eigen::VectorXd& A) {
+  area_one_ellipsoid(V, F);
+  Eigen::SparseMatrix<double> K;
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;
+  gisym::cotan_laplacian(V, F, K, A);
+  gisym::laplace_spectrum(K, A, count + 1, -1e-2, values, vectors);
+  return vectors.rightCols(count);
+}
+
 // The preconditioned Belkin-Sun-Wang eigensolver against the direct one on an ellipsoid (distinct
 // axes: mostly non-repeated eigenvalues), at the detector's defaults (area 1, shift -1e-2).
 void test_belkin_spectrum() {
@@ -189,6 +203,34 @@ void test_negative_eigenfunctions() {
   check(exact && gisym::involution_share(map) == 1.0, "the mirror's correspondence is the exact reflection");
 }
 
+
+// The orientation features under the ellipsoid's exact self-maps: a mirror (x -> -x) carries them
+// as orientation_transform(C, 6, -1) predicts, a half-turn about z (x, y -> -x, -y) as
+// orientation_transform(C, 6, +1) does, each with the other sign far off.
+void test_orientation_features() {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  Eigen::VectorXd A;
+  const Eigen::MatrixXd basis = ellipsoid_eigenbasis(20, V, F, A);
+  const gisym::OrientationFeatures g = gisym::orientation_features(V, F, basis, 6);
+  const gisym::NearestNeighbors tree{gisym::RowMatrix(V)};
+  for (const auto& [name, flip, sign] : {std::make_tuple("mirror", Eigen::Vector3d(-1, 1, 1), -1),
+                                         std::make_tuple("half-turn", Eigen::Vector3d(-1, -1, 1), 1)}) {
+    Eigen::VectorXi T;
+    Eigen::VectorXd d2;
+    tree.nearest(gisym::RowMatrix(V * flip.asDiagonal()), T, d2);
+    Eigen::MatrixXd moved(V.rows(), basis.cols()), g_moved(V.rows(), g.values.cols());
+    for (Eigen::Index v = 0; v < V.rows(); ++v) moved.row(v) = basis.row(T[v]), g_moved.row(v) = g.values.row(T[v]);
+    const Eigen::MatrixXd C = basis.transpose() * A.asDiagonal() * moved;  // Phi o T = Phi C
+    const double right = (g_moved - g.values * gisym::orientation_transform(C, 6, sign)).norm() / g.values.norm();
+    const double wrong = (g_moved - g.values * gisym::orientation_transform(C, 6, -sign)).norm() / g.values.norm();
+    char numbers[96];
+    std::snprintf(numbers, sizeof numbers, ": relative residual %.1e with its sign, %.2f with the other", right, wrong);
+    check(g.values.cols() == 15 && d2.maxCoeff() < 1e-20 && right < 1e-6 && wrong > 1,
+          std::string("orientation features under the ") + name + numbers);
+  }
+}
+
 }  // namespace
 
 // NearestNeighbors' k nearest against a brute-force scan, and the correspondences' descent along
@@ -197,13 +239,8 @@ void test_negative_eigenfunctions() {
 void test_correspondence_search() {
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
-  area_one_ellipsoid(V, F);
-  Eigen::SparseMatrix<double> K;
-  Eigen::VectorXd A, values;
-  Eigen::MatrixXd vectors;
-  gisym::cotan_laplacian(V, F, K, A);
-  gisym::laplace_spectrum(K, A, 31, -1e-2, values, vectors);
-  const Eigen::MatrixXd basis = vectors.rightCols(30);
+  Eigen::VectorXd A;
+  const Eigen::MatrixXd basis = ellipsoid_eigenbasis(30, V, F, A);
 
   const gisym::RowMatrix points = basis.topRows(500), queries = basis.bottomRows(50);
   const gisym::NearestNeighbors tree(points);
@@ -250,6 +287,7 @@ int main() {
       0.05);
   test_belkin_spectrum();
   test_correspondence_search();
+  test_orientation_features();
   std::printf("%d passed, %d failed\n", checks - failures, failures);
   return failures == 0 ? 0 : 1;
 }

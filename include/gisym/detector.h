@@ -92,6 +92,7 @@ struct Symmetry {
   double energy = 0, score = 0, consistency = 0;
   double retention = 0;       // the candidate's (see Candidate)
   bool refined = false;       // the map was refined in the eigenbasis (ranked by retention, not score)
+  int orientation = 0;        // refined as a reflection (-1) or a rotation (+1); 0: not compared
   Eigen::VectorXi map;        // #V of the input: map[i] is the image of input vertex i
   double distortion = -1;     // mean |g(p,q) - g(T p, T q)| / sqrt(area) on sampled pairs; -1: not measured
   double fixed_share = 0;     // share of vertices with map[i] == i

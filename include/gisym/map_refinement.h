@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gisym/edge_graph.h"
+#include "gisym/orientation_features.h"
 
 namespace gisym {
 
@@ -24,6 +25,17 @@ struct MapRefinementOptions {
   double epsilon = 0.5;
 };
 
+// The orientation term of a refinement: every nearest-neighbour search also compares the
+// orientation features (their rows as the basis'), carried by the map as a reflection
+// (sign -1: it reverses orientation) or a rotation (+1). From the start maps that the sign
+// sequences give, the rounds alone may converge to either kind, whatever the start's signs.
+struct Orientation {
+  const OrientationFeatures* features = nullptr;  // none: orientation is not compared
+  int sign = 0;
+  // Whether rounds with the first k basis functions use it (C must cover the features' functions).
+  bool active(int k) const { return features && sign != 0 && features->functions >= 2 && k >= features->functions; }
+};
+
 // A map refined on a set of vertices: image[r] is the image of vertex on[r] (one of `on`), and
 // C (K x K) the functional map: Phi o T ~ Phi C, Phi the basis.
 struct RefinedMap {
@@ -39,11 +51,13 @@ struct RefinedMap {
 // paper are C's diagonal; C also carries what they cannot: the rotations T makes inside repeated
 // eigenspaces and the mixing of nearly repeated ones.
 RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const std::vector<int>& on,
-                         const Eigen::VectorXi& image, const MapRefinementOptions& options = {});
+                         const Eigen::VectorXi& image, const MapRefinementOptions& options = {},
+                         const Orientation& orientation = {});
 
 // The map among the vertices `on` under the functional map C (k x k, k <= K): image[r] = the
 // vertex u of `on` whose first k basis values are nearest to those of on[r] times C.
-Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on);
+Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on,
+                          const Orientation& orientation = {});
 
 // The point map of every vertex under the functional map C (K x K): T(v) = a vertex u whose
 // Phi(u) is nearest to Phi(v) C. First the 4 nearest among the vertices `starts` (a kd-tree, up
@@ -52,13 +66,14 @@ Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C
 // local minima. With `starts` every vertex this is the kd-tree's answer or nearer; with a
 // subsample, the exact nearest for 97% of the vertices on a 60k-vertex mesh, at a cost that
 // grows with #V (a kd-tree among all vertices in dozens of dimensions grew 40x from 160k to
-// 1.28M vertices).
+// 1.28M vertices). With `orientation`, the orientation features are compared too.
 Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const EdgeGraph& graph,
-                                        const std::vector<int>& starts, double epsilon);
+                                        const std::vector<int>& starts, double epsilon, const Orientation& orientation = {});
 
 // Both in one: refines the self-map `map` (#V; map[v] = T(v)) of the mesh whose edges are
 // `graph` and returns the refined map (#V).
 Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const EdgeGraph& graph,
-                                    const Eigen::VectorXi& map, const MapRefinementOptions& options = {});
+                                    const Eigen::VectorXi& map, const MapRefinementOptions& options = {},
+                                    const Orientation& orientation = {});
 
 }  // namespace gisym

@@ -32,9 +32,10 @@ struct DetectionOptions {
   // of how well the map negates each; robust to a few eigenfunctions that mix) is at most this.
   // It refuses maps whose eigenfunctions mix, right or wrong (TOSCA's posed cats: 0.11-0.43).
   double max_coordinate_score = 0.09;
-  // A refined symmetry after the first is reported only if its retention is within this of the
-  // first's: a map that commutes with the Laplacian much less than the best one is a symmetry of
+  // A refined symmetry is reported only if its retention is within this of the best eligible
+  // one's: a map that commutes with the Laplacian much less than the best one is a symmetry of
   // a smooth part of the shape (where few eigenfunctions see the difference), not of the whole.
+  // Within it, reflections are ranked before rotations.
   double max_retention_gap = 0.2;
   // A candidate whose map fixes more than this share of the (query) vertices is a partial
   // symmetry, not a global one: an isometry other than the identity fixes no open region.
@@ -66,6 +67,12 @@ struct DetectionOptions {
   // The rounds of that refinement (its `samples` field is not used here: the rounds run on the
   // queries).
   MapRefinementOptions refinement;
+  // A refined map that is eligible is refined again from its own map, its nearest-neighbour
+  // searches also comparing the orientation features of the first this many eigenfunctions
+  // (orientation_features.h) as a reflection carries them, and replaced by the result if that is
+  // an eligible reflection. Every refined map's orientation is measured. 0: orientation neither
+  // compared nor measured.
+  int orientation_functions = 6;
   // Each of those candidates is refined a second time, the rounds starting from this many
   // eigenfunctions instead of refinement.first (0: once only). A few functions recover maps from
   // rough starts; more keep maps whose leading eigenfunctions mix. Either alone lost TOSCA-5k
@@ -88,6 +95,10 @@ struct Candidate {
   double retention = 0;     // mean over the eigenbasis of the share of phi_k o T in phi_k's own
                             // eigenspace: 1 for an isometry (it commutes with the Laplacian)
   double distortion = -1;   // refined maps: geodesic distortion (see max_distortion); -1: not measured
+  int orientation = 0;      // refined maps: -1 a reflection (reverses orientation), +1 a rotation
+                            // (keeps it), the sign of orientation_measure; 0: not compared
+  double orientation_measure = 0;  // correlation of the orientation features moved by the map
+                                   // with their rotation-predicted values (-1 to 1)
   bool kept = false;        // reported as a symmetry
   Eigen::VectorXi query_map;       // the images of the queries under the candidate's map
   Eigen::MatrixXd functional_map;  // refined candidates: C (K x K) of their map; else empty
@@ -115,11 +126,15 @@ using QueryMapDistortion = std::function<double(const Eigen::VectorXi& image)>;
 // eigenbasis (#V x K, A-orthonormal) and eigenvalues (K): non-constant eigenpairs, ascending,
 // repeated ones included, for the map refinement and the retention check; empty to skip both.
 // distortion: measures refined maps that pass the other gates, which are then gated by it
-// (empty: by coordinate score); refined maps are ranked by retention.
+// (empty: by coordinate score); refined maps are ranked by retention, reflections first among
+// those within max_retention_gap of the best.
+// orientation: the orientation features at the rows of the eigenbasis; with them refined
+// symmetries are sharpened as reflections (see DetectionOptions::orientation_functions).
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
                                   const std::vector<int>& queries, const DetectionOptions& options,
                                   const Eigen::MatrixXd& eigenbasis = {}, const Eigen::VectorXd& eigenvalues = {},
-                                  const QueryMapDistortion& distortion = {});
+                                  const QueryMapDistortion& distortion = {},
+                                  const OrientationFeatures* orientation = nullptr);
 
 // A deterministic subsample of at most `count` of the vertices 0..n-1 (evenly strided).
 std::vector<int> sample_vertices(int n, int count);
