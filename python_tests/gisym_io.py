@@ -152,15 +152,14 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
         assert len(m) == n_vertices, "%s: %d map lines for %d vertices" % (p.name, len(m), n_vertices)
         assert m.min() >= 0 and m.max() < n_vertices, "%s: index out of range" % p.name
     measured = [rep["candidates"][s["candidate"]]["distortion"] for s in syms]
-    if syms and all(s["refined"] for s in syms):  # refined maps: reflections first, then the
-        if rep["options"]["distortion-sources"] > 0:  # highest retention; each within max-distortion
+    if syms and all(s["refined"] for s in syms):  # refined maps: the highest retention first
+        if rep["options"]["distortion-sources"] > 0:  # ... each within max-distortion
             assert 0 <= max(measured) <= rep["options"]["max-distortion"] + 1e-12, \
                 "kept symmetry above max-distortion: %s" % measured
         retention = [s["retention"] for s in syms]
+        assert retention == sorted(retention, reverse=True), "symmetries not ranked by retention"
         gap = rep["options"]["max-retention-gap"]
-        assert min(retention) >= max(retention) - gap - 1e-12, "a symmetry outside the retention gap"
-        order = [(ORIENTATIONS.index(s["orientation"]), -s["retention"]) for s in syms]
-        assert order == sorted(order), "symmetries not ranked reflections first, then by retention"
+        assert retention[-1] >= retention[0] - gap - 1e-12, "a symmetry outside the retention gap"
     else:
         scores = [s["score"] for s in syms]
         assert scores == sorted(scores) or rep["options"].get("rank", "score") != "score", \

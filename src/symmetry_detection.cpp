@@ -371,29 +371,16 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   // commuting with the Laplacian, as an isometry does); their scores are near 0 for every good
   // one, too close to tell a symmetry of the whole shape from one of its smooth part only. Not
   // the lowest distortion: maps that swap the arms but fix much of the rest measured lower
-  // distortions than the left-right map on 3 of 60 FAUST meshes, and lower retentions. But
-  // among the maps within max_retention_gap of the best retention, reflections before rotations:
-  // a bilateral shape's rotations are compositions of its reflections (the paper's Female), and
-  // a posed body's half-turn of the torso can keep a higher retention than its left-right mirror
-  // (FAUST's pose 8, faust_6890/tr_reg_028: 0.78 against 0.75), which it then hides as a
-  // worse version of the same symmetry (they agree on the limbs).
-  auto within_gap = [&](const std::vector<Candidate>& list) {
-    double top = -1;  // the best retention of an eligible refined map
-    for (const Candidate& c : list)
-      if (c.functional_map.size() > 0 && eligible(c)) top = std::max(top, c.retention);
-    return [&options, top](const Candidate& c) { return c.retention >= top - options.max_retention_gap; };
+  // distortions than the left-right map on 3 of 60 FAUST meshes, and lower retentions.
+  auto better = [&](const Candidate& a, const Candidate& b) {
+    if (eligible(a) != eligible(b)) return eligible(a);
+    const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
+    if (ra != rb) return ra;
+    if (ra && a.retention != b.retention) return a.retention > b.retention;
+    return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
   };
   auto ranked = [&](std::vector<Candidate> list) {
-    const auto tier = within_gap(list);
-    std::stable_sort(list.begin(), list.end(), [&](const Candidate& a, const Candidate& b) {
-      if (eligible(a) != eligible(b)) return eligible(a);
-      const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
-      if (ra != rb) return ra;
-      if (ra && tier(a) != tier(b)) return tier(a);
-      if (ra && tier(a) && a.orientation != b.orientation) return a.orientation < b.orientation;
-      if (ra && a.retention != b.retention) return a.retention > b.retention;
-      return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
-    });
+    std::stable_sort(list.begin(), list.end(), better);
     return list;
   };
   // The first `count` candidates of `list` (ranked) whose maps differ from every earlier one's
@@ -465,11 +452,11 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   }
 
   result.candidates = current();
-  // Refined symmetries within max_retention_gap of the best retention only; the others are left
-  // out before the max_symmetries are picked, not after, so that they take no place.
-  const auto close_to_best = within_gap(result.candidates);
+  // Refined symmetries within max_retention_gap of the first's retention only; the others are
+  // left out before the max_symmetries are picked, not after, so that they take no place.
+  const double best = refining && !result.candidates.empty() ? result.candidates.front().retention : 0;
   result.symmetries = distinct(result.candidates, options.max_symmetries, [&](const Candidate& c) {
-    return eligible(c) && (!refining || close_to_best(c));
+    return eligible(c) && (!refining || c.retention >= best - options.max_retention_gap);
   }, true);
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
   if (refining)  // the unrefined pool too, for the report

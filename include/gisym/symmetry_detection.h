@@ -32,10 +32,9 @@ struct DetectionOptions {
   // of how well the map negates each; robust to a few eigenfunctions that mix) is at most this.
   // It refuses maps whose eigenfunctions mix, right or wrong (TOSCA's posed cats: 0.11-0.43).
   double max_coordinate_score = 0.09;
-  // A refined symmetry is reported only if its retention is within this of the best eligible
-  // one's: a map that commutes with the Laplacian much less than the best one is a symmetry of
+  // A refined symmetry after the first is reported only if its retention is within this of the
+  // first's: a map that commutes with the Laplacian much less than the best one is a symmetry of
   // a smooth part of the shape (where few eigenfunctions see the difference), not of the whole.
-  // Within it, reflections are ranked before rotations.
   double max_retention_gap = 0.2;
   // A candidate whose map fixes more than this share of the (query) vertices is a partial
   // symmetry, not a global one: an isometry other than the identity fixes no open region.
@@ -126,8 +125,7 @@ using QueryMapDistortion = std::function<double(const Eigen::VectorXi& image)>;
 // eigenbasis (#V x K, A-orthonormal) and eigenvalues (K): non-constant eigenpairs, ascending,
 // repeated ones included, for the map refinement and the retention check; empty to skip both.
 // distortion: measures refined maps that pass the other gates, which are then gated by it
-// (empty: by coordinate score); refined maps are ranked by retention, reflections first among
-// those within max_retention_gap of the best.
+// (empty: by coordinate score); refined maps are ranked by retention.
 // orientation: the orientation features at the rows of the eigenbasis; with them refined
 // symmetries are sharpened as reflections (see DetectionOptions::orientation_functions).
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
