@@ -206,14 +206,13 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
         map[points[static_cast<size_t>(queries[r])]] = points[static_cast<size_t>(image[static_cast<Eigen::Index>(r)])];
       return geodesic(map);
     };
-  // Orientation features of the refinement basis (on the whole mesh: they need its triangles).
-  OrientationFeatures orientation;
-  if (basis_size > 0 && o.detection.orientation_functions >= 2)
-    orientation = orientation_features(V, F, basis, o.detection.orientation_functions);
-  OrientationFeatures orientation_at_points{rows_at(orientation.values), orientation.functions};
+  // Orientation features of the refinement basis (on the whole mesh: they need its triangles;
+  // none with fewer than 2 functions, which detect_symmetries then ignores).
+  const OrientationFeatures orientation = orientation_features(V, F, basis, o.detection.orientation_functions);
+  const OrientationFeatures orientation_at_points{rows_at(orientation.values), orientation.functions};
   report.detection = detect_symmetries(rows_at(s), point_areas, queries, o.detection, rows_at(basis),
                                        basis_values.segment(null, basis_size), query_map_distortion,
-                                       orientation.functions >= 2 ? &orientation_at_points : nullptr);
+                                       &orientation_at_points);
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.
