@@ -175,7 +175,7 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  "eigenfunctions of the first round of each candidate's second refinement (0: refined once)"),
       GISYM_INT("refine-step", detection.refinement.step, 1, 100000, "eigenfunctions added per refinement round"),
       GISYM_INT("orientation-functions", detection.orientation_functions, 0, 100,
-                 "refined symmetries refined again as reflections, comparing n.(grad phi_i x grad phi_j) of the first N eigenfunctions; every refined map's orientation measured (0: off)"),
+                 "refined maps that pass the score and retention gates refined again as reflections, comparing n.(grad phi_i x grad phi_j) of the first N eigenfunctions; every refined map's orientation measured (0: off)"),
       GISYM_REAL("refine-epsilon", detection.refinement.epsilon, 0, 10,
                  "refined maps of every vertex: the kd-tree's starts up to 1+X times farther than the nearest (0: exact)"),
       GISYM_INT("max-symmetries", detection.max_symmetries, 1, 1000, "most symmetries reported"),

@@ -355,10 +355,12 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   const bool measured = refining && static_cast<bool>(distortion);
   // Every gate but the last (distortion or coordinate score): only candidates that pass these
   // are worth a distortion, which costs shortest-path fields.
-  auto passes_other_gates = [&](const Candidate& c) {
-    if (c.score > options.max_score || c.fixed > options.max_fixed_share) return false;
+  // The score and retention gates: a map close to commuting with the Laplacian, as an isometry does.
+  auto commutes = [&](const Candidate& c) {
+    if (c.score > options.max_score) return false;
     return !refining || (c.functional_map.size() > 0 && c.retention >= options.min_retention);
   };
+  auto passes_other_gates = [&](const Candidate& c) { return commutes(c) && c.fixed <= options.max_fixed_share; };
   auto eligible = [&](const Candidate& c) {
     if (!passes_other_gates(c)) return false;
     if (measured) return c.distortion >= 0 && c.distortion <= options.max_distortion;
@@ -406,6 +408,9 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
 
   // Refined candidates: the best distinct ones of the pool, with their maps refined.
   std::vector<Candidate> refined;
+  // Refinements done, by first round and start map (source suffix only): sequences that
+  // induce the same start map (compositions often do) are refined once.
+  std::map<std::pair<int, std::vector<int>>, Candidate> refinements;
   auto refine = [&](const Candidate& c) {
     std::vector<int> starts{options.refinement.first};
     if (options.refine_restart > 0 && options.refine_restart != options.refinement.first) starts.push_back(options.refine_restart);
@@ -414,19 +419,33 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
       if (measured && passes_other_gates(r)) r.distortion = distortion(r.query_map);
       return r;
     };
+    std::vector<int> start_map;
+    for (const int p : scorer.coarse_positions) start_map.push_back(c.query_map[p]);
+    Candidate unnamed = c;
+    unnamed.source.clear();
     for (const int first : starts) {
+      const auto key = std::make_pair(first, start_map);
+      if (const auto done = refinements.find(key); done != refinements.end()) {
+        refined.push_back(done->second);
+        refined.back().source = c.source + done->second.source;
+        continue;
+      }
       MapRefinementOptions rounds = options.refinement;
       rounds.first = first;
-      Candidate r = measure(scorer.refined(c, rounds, 0));
-      // A map that is a symmetry already is refined again from its own map, with the orientation
-      // features as a reflection carries them, and replaced by the result if that is an eligible
-      // reflection: the term sharpens a symmetry (FAUST's pose 8: the left-right mirror out of a
-      // mixture with a half-turn of the torso), it never adds one. As extra candidates, pulled
-      // maps gave the Stanford bunny a reflection (retention 0.71, distortion 0.045).
-      if (orientation && eligible(r)) {
+      Candidate r = measure(scorer.refined(unnamed, rounds, 0));
+      // A map that commutes with the Laplacian is refined again from its own map, with the
+      // orientation features as a reflection carries them, and replaced by the result if that is
+      // an eligible reflection. Such a map may still fix much of the shape or distort it: a
+      // mixture of the mirror with a half-turn of the torso (FAUST's pose 8) or with the identity
+      // on a region (TOSCA's cats, whose eigenfunctions mix); the term pulls the mirror out of it.
+      // Only from such maps: pulled from every refined map, the Stanford bunny got a reflection
+      // that passes every gate (retention 0.71, distortion 0.045).
+      if (orientation && commutes(r)) {
         Candidate pulled = measure(scorer.refined(r, rounds, -1));
         if (eligible(pulled) && pulled.orientation < 0) r = std::move(pulled);
       }
+      refinements.emplace(key, r);
+      r.source = c.source + r.source;
       refined.push_back(std::move(r));
     }
   };

@@ -66,7 +66,8 @@ struct DetectionOptions {
   // The rounds of that refinement (its `samples` field is not used here: the rounds run on the
   // queries).
   MapRefinementOptions refinement;
-  // A refined map that is eligible is refined again from its own map, its nearest-neighbour
+  // A refined map that passes the score and retention gates (whatever it fixes or distorts) is
+  // refined again from its own map, its nearest-neighbour
   // searches also comparing the orientation features of the first this many eigenfunctions
   // (orientation_features.h) as a reflection carries them, and replaced by the result if that is
   // an eligible reflection. Every refined map's orientation is measured. 0: orientation neither
@@ -126,8 +127,8 @@ using QueryMapDistortion = std::function<double(const Eigen::VectorXi& image)>;
 // repeated ones included, for the map refinement and the retention check; empty to skip both.
 // distortion: measures refined maps that pass the other gates, which are then gated by it
 // (empty: by coordinate score); refined maps are ranked by retention.
-// orientation: the orientation features at the rows of the eigenbasis; with them refined
-// symmetries are sharpened as reflections (see DetectionOptions::orientation_functions).
+// orientation: the orientation features at the rows of the eigenbasis; with them refined maps
+// are pulled towards reflections (see DetectionOptions::orientation_functions).
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
                                   const std::vector<int>& queries, const DetectionOptions& options,
                                   const Eigen::MatrixXd& eigenbasis = {}, const Eigen::VectorXd& eigenvalues = {},
