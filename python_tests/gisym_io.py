@@ -152,14 +152,18 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
         assert len(m) == n_vertices, "%s: %d map lines for %d vertices" % (p.name, len(m), n_vertices)
         assert m.min() >= 0 and m.max() < n_vertices, "%s: index out of range" % p.name
     measured = [rep["candidates"][s["candidate"]]["distortion"] for s in syms]
-    if syms and all(s["refined"] for s in syms):  # refined maps: the highest retention first
+    if syms and all(s["refined"] for s in syms):  # refined maps: the highest retention (less the fixed-share penalty) first
         if rep["options"]["distortion-sources"] > 0:  # ... each within max-distortion
             assert 0 <= max(measured) <= rep["options"]["max-distortion"] + 1e-12, \
                 "kept symmetry above max-distortion: %s" % measured
-        retention = [s["retention"] for s in syms]
-        assert retention == sorted(retention, reverse=True), "symmetries not ranked by retention"
+        penalty = rep["options"]["fixed-share-penalty"]
+        ranked = [rep["candidates"][s["candidate"]] for s in syms]  # the query shares it was ranked by
+        ranking = [c["retention"] - penalty * c["fixed_share"] for c in ranked]
+        assert ranking == sorted(ranking, reverse=True), \
+            "symmetries not ranked by retention - fixed-share-penalty * fixed_share: %s" % ranking
         gap = rep["options"]["max-retention-gap"]
-        assert retention[-1] >= retention[0] - gap - 1e-12, "a symmetry outside the retention gap"
+        assert all(s["retention"] >= syms[0]["retention"] - gap - 1e-12 for s in syms), \
+            "a symmetry outside the retention gap"
     else:
         scores = [s["score"] for s in syms]
         assert scores == sorted(scores) or rep["options"].get("rank", "score") != "score", \

@@ -370,15 +370,17 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   // swaps the arms only) composed with another (the legs only) can give the global one.
   auto composable = [&](const Candidate& c) { return c.score <= options.max_score && !is_identity(c.signs); };
   // Eligible candidates first. Refined maps: the highest retention first (the closest to
-  // commuting with the Laplacian, as an isometry does); their scores are near 0 for every good
+  // commuting with the Laplacian, as an isometry does), less the fixed-share penalty
+  // (DetectionOptions::fixed_share_penalty); their scores are near 0 for every good
   // one, too close to tell a symmetry of the whole shape from one of its smooth part only. Not
   // the lowest distortion: maps that swap the arms but fix much of the rest measured lower
   // distortions than the left-right map on 3 of 60 FAUST meshes, and lower retentions.
+  auto ranking = [&](const Candidate& c) { return c.retention - options.fixed_share_penalty * c.fixed; };
   auto better = [&](const Candidate& a, const Candidate& b) {
     if (eligible(a) != eligible(b)) return eligible(a);
     const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
     if (ra != rb) return ra;
-    if (ra && a.retention != b.retention) return a.retention > b.retention;
+    if (ra && ranking(a) != ranking(b)) return ranking(a) > ranking(b);
     return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
   };
   auto ranked = [&](std::vector<Candidate> list) {
