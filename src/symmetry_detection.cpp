@@ -370,17 +370,15 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   // swaps the arms only) composed with another (the legs only) can give the global one.
   auto composable = [&](const Candidate& c) { return c.score <= options.max_score && !is_identity(c.signs); };
   // Eligible candidates first. Refined maps: the highest retention first (the closest to
-  // commuting with the Laplacian, as an isometry does), less the fixed-share penalty
-  // (DetectionOptions::fixed_share_penalty); their scores are near 0 for every good
+  // commuting with the Laplacian, as an isometry does); their scores are near 0 for every good
   // one, too close to tell a symmetry of the whole shape from one of its smooth part only. Not
   // the lowest distortion: maps that swap the arms but fix much of the rest measured lower
   // distortions than the left-right map on 3 of 60 FAUST meshes, and lower retentions.
-  auto ranking = [&](const Candidate& c) { return c.retention - options.fixed_share_penalty * c.fixed; };
   auto better = [&](const Candidate& a, const Candidate& b) {
     if (eligible(a) != eligible(b)) return eligible(a);
     const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
     if (ra != rb) return ra;
-    if (ra && ranking(a) != ranking(b)) return ranking(a) > ranking(b);
+    if (ra && a.retention != b.retention) return a.retention > b.retention;
     return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
   };
   auto ranked = [&](std::vector<Candidate> list) {
@@ -479,6 +477,18 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   result.symmetries = distinct(result.candidates, options.max_symmetries, [&](const Candidate& c) {
     return eligible(c) && (!refining || c.retention >= best - options.max_retention_gap);
   }, true);
+  // The picked symmetries in their reported order: refined ones by retention less the
+  // fixed-share penalty (DetectionOptions::fixed_share_penalty). Only their order: which
+  // candidates are refined, composed and picked stays with retention alone (re-ranking those
+  // too lost TOSCA cat2's and michael0's symmetries under Belkin-Sun-Wang).
+  if (refining) {
+    const auto ranking = [&](int k) {
+      const Candidate& c = result.candidates[static_cast<size_t>(k)];
+      return c.retention - options.fixed_share_penalty * c.fixed;
+    };
+    std::stable_sort(result.symmetries.begin(), result.symmetries.end(),
+                     [&](int a, int b) { return ranking(a) > ranking(b); });
+  }
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
   if (refining)  // the unrefined pool too, for the report
     for (const Candidate& c : pool_list()) result.candidates.push_back(c);
