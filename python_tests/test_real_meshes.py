@@ -127,3 +127,35 @@ def test_orientation_separates_mirror_from_half_turn(gisym_bin, data_dir, tmp_pa
           % (rep["symmetries"][0]["orientation"], r["median0"], 100 * r["within05"]))
     assert rep["symmetries"][0]["orientation"] == "reflection"
     assert r["within05"] >= 0.85, "symmetry-0: %.1f%% of pairs within 0.05" % (100 * r["within05"])
+
+
+@pytest.mark.parametrize("mesh_id, min_within", [
+    ("tosca_bcicp_5k_iso/cat4.off", 0.35),
+    ("faust_6890/tr_reg_048.ply", 0.50),
+])
+def test_mixtures_become_the_mirror(gisym_bin, data_dir, tmp_path, mesh_id, min_within):
+    """Refined maps that mix the mirror with the identity on a region, or with a half-turn of the
+    torso, commute with the Laplacian nearly as well as the mirror does.
+    - TOSCA cat4 (5k, Belkin-Sun-Wang): before the orientation pull started from every map that
+      passes the score and retention gates, no refined map passed the fixed-share and distortion
+      gates and nothing was reported; now symmetry-0 has 44% of the pairs within 0.05 * sqrt(area),
+      median 0.054 (a cat whose eigenfunctions mix: cotan maps it better, 0.021);
+    - FAUST-6890 tr_reg_048 (pose 8): ranked by retention alone, symmetry-0 was a mixture that
+      fixes 8% of the queries (median error 0.178, 19% of pairs within 0.05); the fixed-share
+      penalty puts the mirror first: median 0.042, 60% within 0.05.
+    symmetry-0 must be a reflection with its median error within 0.10 * sqrt(area) and at least
+    `min_within` of the pairs within 0.05."""
+    mesh = data_dir / mesh_id
+    sym = data_dir / mesh_id.replace(".off", ".sym.txt").replace(".ply", ".sym.txt")
+    if not mesh.is_file() or not sym.is_file():
+        pytest.skip("%s or its ground truth not found" % mesh)
+    out = tmp_path / "out"
+    r = evaluate_mesh(mesh, sym, out, timeout=300, binary=gisym_bin)
+    assert r["ok"], r["error"]
+    assert r["n_symmetries"] >= 1, "no symmetry reported"
+    rep = json.loads((out / "report.json").read_text())
+    print("%s: symmetry-0 %s, median %.3f, within 0.05: %.1f%%"
+          % (mesh_id, rep["symmetries"][0]["orientation"], r["median0"], 100 * r["within05"]))
+    assert rep["symmetries"][0]["orientation"] == "reflection"
+    assert r["median0"] <= RANKED_FIRST_MEDIAN, "symmetry-0 median error %.3f" % r["median0"]
+    assert r["within05"] >= min_within, "symmetry-0: %.1f%% of pairs within 0.05" % (100 * r["within05"])

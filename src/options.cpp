@@ -152,7 +152,7 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_REAL("max-fixed-share", detection.max_fixed_share, 0, 1,
                  "largest share of vertices a symmetry may fix (more: a partial symmetry)"),
       GISYM_REAL("fixed-share-penalty", detection.fixed_share_penalty, 0, 100,
-                 "refined maps ranked by retention minus X times the share of vertices they fix"),
+                 "refined symmetries reported in the order of retention minus X times the share of vertices they fix"),
       OptionSpec{"rank", "score|energy", "rank candidates by normalised score or by the paper's raw E(S)",
                  [](const DetectOptions& o) { return std::string(o.detection.rank_by_score ? "score" : "energy"); },
                  [](DetectOptions& o, const std::string& v) {

@@ -39,11 +39,12 @@ struct DetectionOptions {
   // A candidate whose map fixes more than this share of the (query) vertices is a partial
   // symmetry, not a global one: an isometry other than the identity fixes no open region.
   double max_fixed_share = 0.15;
-  // Refined maps are ranked by retention minus this times the share of the queries they fix: of
-  // two maps that commute with the Laplacian about as well, the one that leaves a region in place
-  // (an arm, a leg: a mixture with the identity) is a worse version of the symmetry. Chosen on
-  // 138 meshes of ../shared/data (both Laplacians): 1.5 to 4 ranked the same shares first; 0
-  // (retention alone) put such mixtures first on FAUST's pose 8 and on SCAPE.
+  // Refined symmetries, once picked, are reported in the order of their retention minus this
+  // times the share of the queries they fix (which maps are refined and picked stays with
+  // retention alone): of two maps that commute with the Laplacian about as well, the one that
+  // leaves a region in place (an arm, a leg: a mixture with the identity) is a worse version of
+  // the symmetry. Chosen on 138 meshes of ../shared/data (both Laplacians): 1.5 to 4 ranked the
+  // same shares first; 0 (retention alone) put such mixtures first on FAUST's pose 8 and SCAPE.
   double fixed_share_penalty = 1.5;
   // Rank candidates by the normalised score (true) or, as the paper does, by the raw E(S).
   bool rank_by_score = true;
