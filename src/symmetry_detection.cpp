@@ -353,13 +353,13 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
 
   const bool refining = options.refine_candidates > 0 && eigenbasis.cols() > 0;
   const bool measured = refining && static_cast<bool>(distortion);
-  // Every gate but the last (distortion or coordinate score): only candidates that pass these
-  // are worth a distortion, which costs shortest-path fields.
   // The score and retention gates: a map close to commuting with the Laplacian, as an isometry does.
   auto commutes = [&](const Candidate& c) {
     if (c.score > options.max_score) return false;
     return !refining || (c.functional_map.size() > 0 && c.retention >= options.min_retention);
   };
+  // Every gate but the last (distortion or coordinate score): only candidates that pass these
+  // are worth a distortion, which costs shortest-path fields.
   auto passes_other_gates = [&](const Candidate& c) { return commutes(c) && c.fixed <= options.max_fixed_share; };
   auto eligible = [&](const Candidate& c) {
     if (!passes_other_gates(c)) return false;

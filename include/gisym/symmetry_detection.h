@@ -74,10 +74,9 @@ struct DetectionOptions {
   // queries).
   MapRefinementOptions refinement;
   // A refined map that passes the score and retention gates (whatever it fixes or distorts) is
-  // refined again from its own map, its nearest-neighbour
-  // searches also comparing the orientation features of the first this many eigenfunctions
-  // (orientation_features.h) as a reflection carries them, and replaced by the result if that is
-  // an eligible reflection. Every refined map's orientation is measured. 0: orientation neither
+  // refined again from its own map, its nearest-neighbour searches also comparing the
+  // orientation features of the first this many eigenfunctions (orientation_features.h) as a
+  // reflection carries them, and replaced by the result if that is an eligible reflection. Every refined map's orientation is measured. 0: orientation neither
   // compared nor measured.
   int orientation_functions = 6;
   // Each of those candidates is refined a second time, the rounds starting from this many
@@ -133,7 +132,8 @@ using QueryMapDistortion = std::function<double(const Eigen::VectorXi& image)>;
 // eigenbasis (#V x K, A-orthonormal) and eigenvalues (K): non-constant eigenpairs, ascending,
 // repeated ones included, for the map refinement and the retention check; empty to skip both.
 // distortion: measures refined maps that pass the other gates, which are then gated by it
-// (empty: by coordinate score); refined maps are ranked by retention.
+// (empty: by coordinate score); refined maps are ranked by retention, and the symmetries
+// picked from them reported in the order of DetectionOptions::fixed_share_penalty.
 // orientation: the orientation features at the rows of the eigenbasis; with them refined maps
 // are pulled towards reflections (see DetectionOptions::orientation_functions).
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
