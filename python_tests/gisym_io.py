@@ -162,7 +162,8 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
         assert ranking == sorted(ranking, reverse=True), \
             "symmetries not ranked by retention - fixed-share-penalty * fixed_share: %s" % ranking
         gap = rep["options"]["max-retention-gap"]
-        assert all(s["retention"] >= max(c["retention"] for c in syms) - gap - 1e-12 for s in syms), \
+        best = max(s["retention"] for s in syms)
+        assert all(s["retention"] >= best - gap - 1e-12 for s in syms), \
             "a symmetry outside the retention gap"
     else:
         scores = [s["score"] for s in syms]

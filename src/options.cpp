@@ -148,7 +148,7 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_REAL("min-retention", detection.min_retention, 0, 1,
                  "smallest retention (share of each eigenfunction kept in its eigenspace) of a refined symmetry"),
       GISYM_REAL("max-retention-gap", detection.max_retention_gap, 0, 1,
-                 "a refined symmetry after the first needs a retention within this of the first's"),
+                 "a refined symmetry needs a retention within this of the best eligible one's"),
       GISYM_REAL("max-fixed-share", detection.max_fixed_share, 0, 1,
                  "largest share of vertices a symmetry may fix (more: a partial symmetry)"),
       GISYM_REAL("fixed-share-penalty", detection.fixed_share_penalty, 0, 100,

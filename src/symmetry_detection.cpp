@@ -181,14 +181,19 @@ struct Scorer {
     return agree > 0.5 * total;
   }
 
+  // The images of the coarse queries under the candidate's map: where its refinement starts.
+  Eigen::VectorXi coarse_start(const Candidate& c) const {
+    Eigen::VectorXi start(static_cast<Eigen::Index>(coarse.size()));
+    for (size_t r = 0; r < coarse.size(); ++r) start[static_cast<Eigen::Index>(r)] = c.query_map[coarse_positions[r]];
+    return start;
+  }
+
   // The candidate's map refined in the eigenbasis (the rounds on the coarse queries, then every
   // query mapped among the queries), as a map of orientation `sign` (-1 reverses, +1 preserves,
   // 0 not compared), its signs read back from the refined map.
   Candidate refined(const Candidate& c, const MapRefinementOptions& options, int sign) const {
-    Eigen::VectorXi start(static_cast<Eigen::Index>(coarse.size()));
-    for (size_t r = 0; r < coarse.size(); ++r) start[static_cast<Eigen::Index>(r)] = c.query_map[coarse_positions[r]];
     const Orientation oriented{orientation, sign};
-    RefinedMap r = refine_map_on(basis, w, coarse, start, options, oriented);
+    RefinedMap r = refine_map_on(basis, w, coarse, coarse_start(c), options, oriented);
     r.image = map_among(basis, r.C, queries, oriented);
     const Eigen::VectorXd corr = correlations(r.image, queries);
     SignSequence signs(c.signs.size());
@@ -419,8 +424,8 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
       if (measured && passes_other_gates(r)) r.distortion = distortion(r.query_map);
       return r;
     };
-    std::vector<int> start_map;
-    for (const int p : scorer.coarse_positions) start_map.push_back(c.query_map[p]);
+    const Eigen::VectorXi start = scorer.coarse_start(c);
+    const std::vector<int> start_map(start.data(), start.data() + start.size());
     Candidate unnamed = c;
     unnamed.source.clear();
     for (const int first : starts) {

@@ -32,8 +32,8 @@ struct DetectionOptions {
   // of how well the map negates each; robust to a few eigenfunctions that mix) is at most this.
   // It refuses maps whose eigenfunctions mix, right or wrong (TOSCA's posed cats: 0.11-0.43).
   double max_coordinate_score = 0.09;
-  // A refined symmetry after the first is reported only if its retention is within this of the
-  // first's: a map that commutes with the Laplacian much less than the best one is a symmetry of
+  // A refined symmetry is reported only if its retention is within this of the best eligible
+  // one's: a map that commutes with the Laplacian much less than the best one is a symmetry of
   // a smooth part of the shape (where few eigenfunctions see the difference), not of the whole.
   double max_retention_gap = 0.2;
   // A candidate whose map fixes more than this share of the (query) vertices is a partial
@@ -76,7 +76,8 @@ struct DetectionOptions {
   // A refined map that passes the score and retention gates (whatever it fixes or distorts) is
   // refined again from its own map, its nearest-neighbour searches also comparing the
   // orientation features of the first this many eigenfunctions (orientation_features.h) as a
-  // reflection carries them, and replaced by the result if that is an eligible reflection. Every refined map's orientation is measured. 0: orientation neither
+  // reflection carries them, and replaced by the result if that is an eligible reflection.
+  // Every refined map's orientation is measured. 0: orientation neither
   // compared nor measured.
   int orientation_functions = 6;
   // Each of those candidates is refined a second time, the rounds starting from this many
