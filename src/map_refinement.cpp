@@ -22,7 +22,7 @@ Eigen::MatrixXd functional_map(const Eigen::MatrixXd& basis, const Eigen::Vector
     P.row(i) = (A[on[r]] / total) * basis.row(on[r]).head(k);
     Q.row(i) = basis.row(image[i]).head(k);
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(P.transpose() * Q, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(P.transpose() * Q, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose();
 }
 
@@ -46,27 +46,14 @@ RowMatrix basis_rows(const Eigen::MatrixXd& basis, const std::vector<int>& verti
   return rows;
 }
 
-// map_among with the first k basis functions: all pairs at once (|a|^2 - 2 a.b + |b|^2 as one
-// matrix product per block of rows), faster than a kd-tree among a few thousand points in dozens
-// of dimensions.
+// map_among with the first k basis functions (all_pairs_nearest).
 Eigen::VectorXi sample_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on, int k,
                            const Orientation& orientation) {
-  const RowMatrix targets = basis_rows(basis, on, k, nullptr, orientation),
-                  queries = basis_rows(basis, on, k, &C, orientation);
-  const Eigen::VectorXd target_norms = targets.rowwise().squaredNorm();
-  const Eigen::Index m = targets.rows(), block = 256;
-  Eigen::VectorXi image(m);
-  for (Eigen::Index start = 0; start < m; start += block) {
-    const Eigen::Index rows = std::min(block, m - start);
-    // Squared distances up to each query's own |a|^2, which does not change its nearest point.
-    Eigen::MatrixXd dot(m, rows);  // column r: the targets' products with query start + r
-    dot.noalias() = targets * queries.middleRows(start, rows).transpose();
-    for (Eigen::Index r = 0; r < rows; ++r) {
-      Eigen::Index best = 0;
-      (target_norms - 2.0 * dot.col(r)).minCoeff(&best);
-      image[start + r] = on[static_cast<size_t>(best)];
-    }
-  }
+  Eigen::VectorXi nearest, image(static_cast<Eigen::Index>(on.size()));
+  Eigen::VectorXd squared_distance;
+  all_pairs_nearest(basis_rows(basis, on, k, &C, orientation), basis_rows(basis, on, k, nullptr, orientation), nearest,
+                    squared_distance);
+  for (Eigen::Index r = 0; r < image.size(); ++r) image[r] = on[static_cast<size_t>(nearest[r])];
   return image;
 }
 

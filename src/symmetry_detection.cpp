@@ -38,7 +38,8 @@ struct Scorer {
   const std::vector<int>& queries;
   std::vector<int> coarse_positions;  // positions in `queries` of ...
   std::vector<int> coarse;            // ... a subsample of the queries
-  NearestNeighbors tree;
+  RowMatrix rows;                     // the signature, row-major
+  NearestNeighbors tree;              // ... and its kd-tree
   mutable std::map<SignSequence, std::pair<Eigen::VectorXi, Eigen::VectorXd>> cache;  // over `queries`
 
   const Eigen::MatrixXd& basis;
@@ -48,13 +49,16 @@ struct Scorer {
   Scorer(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count,
          const Eigen::MatrixXd& basis_, const Eigen::VectorXd& basis_evals_, const OrientationFeatures* orientation_)
       : s(s_), w(w_), queries(q_), coarse_positions(sample_vertices(static_cast<int>(q_.size()), coarse_count)),
-        coarse(subsample(q_, coarse_count)), tree(RowMatrix(s_)), basis(basis_),
+        coarse(subsample(q_, coarse_count)), rows(s_), tree(rows), basis(basis_),
         basis_evals(basis_evals_), orientation(orientation_) {}
 
-  // The map the signs induce on `on` (its nearest neighbours) and the squared distances.
+  // The map the signs induce on `on` (its nearest neighbours) and the squared distances: exact
+  // (all pairs: the kd-tree is slow for the far-off queries of wrong sequences) or, with
+  // epsilon > 0, from the kd-tree.
   void induced_map(const SignSequence& signs, const std::vector<int>& on, Eigen::VectorXi& map,
                    Eigen::VectorXd& d2, double epsilon = 0) const {
-    tree.nearest(signed_queries(s, on, signs), map, d2, epsilon);
+    if (epsilon > 0) tree.nearest(signed_queries(s, on, signs), map, d2, epsilon);
+    else all_pairs_nearest(signed_queries(s, on, signs), rows, map, d2);
   }
   const std::pair<Eigen::VectorXi, Eigen::VectorXd>& full_map(const SignSequence& signs) const {
     auto it = cache.find(signs);
@@ -265,15 +269,18 @@ struct Scorer {
 // returning the best `count` extended with + to every coordinate.
 std::vector<SignSequence> best_sequences(const Eigen::MatrixXd& s, const Eigen::VectorXd& w,
                                          const std::vector<int>& queries, const std::vector<int>& points, int dims,
-                                         int count, bool by_score, double epsilon) {
+                                         int count, bool by_score) {
   RowMatrix data(static_cast<Eigen::Index>(points.size()), dims);
   for (size_t r = 0; r < points.size(); ++r) data.row(static_cast<Eigen::Index>(r)) = s.row(points[r]).head(dims);
-  const NearestNeighbors tree(data);
   const Eigen::MatrixXd head = s.leftCols(dims);
   std::vector<std::pair<double, unsigned long>> ranked;
+  Eigen::VectorXi nearest;
+  Eigen::VectorXd d2;
   for (unsigned long mask = 1; mask < (1ul << dims); ++mask) {
     const SignSequence signs = from_mask(mask, dims);
-    const double e = sign_sequence_energy(tree, head, w, queries, signs, epsilon);
+    all_pairs_nearest(signed_queries(head, queries, signs), data, nearest, d2);
+    double e = 0;
+    for (size_t r = 0; r < queries.size(); ++r) e += w[queries[r]] * d2[static_cast<Eigen::Index>(r)];
     const double id = identity_energy(head, w, queries, signs);
     ranked.emplace_back(by_score ? e / id : e, mask);
   }
@@ -346,14 +353,14 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   const int seed_dims = std::min(options.seed_dims, d);
   if (seed_dims > 0)
     for (const auto& signs : best_sequences(signature, weights, subsample(queries, 250), sample_vertices(static_cast<int>(signature.rows()), 2000), seed_dims, options.seed_count,
-                                            options.rank_by_score, eps))
+                                            options.rank_by_score))
       add_refined(signs, "seed");
 
   // Section 4's exhaustive search over all 2^d sequences, on a subsample.
   if (options.exhaustive)
     for (const auto& signs : best_sequences(signature, weights, subsample(queries, options.exhaustive_samples),
                                             sample_vertices(static_cast<int>(signature.rows()), 4 * options.exhaustive_samples), d,
-                                            options.seed_count, options.rank_by_score, eps))
+                                            options.seed_count, options.rank_by_score))
       add_refined(signs, "exhaustive");
 
   const bool refining = options.refine_candidates > 0 && eigenbasis.cols() > 0;

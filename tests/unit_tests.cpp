@@ -233,7 +233,7 @@ void test_orientation_features() {
 
 }  // namespace
 
-// NearestNeighbors' k nearest against a brute-force scan, and the correspondences' descent along
+// NearestNeighbors' k nearest and all_pairs_nearest against a brute-force scan, and the correspondences' descent along
 // the edges: under the identity functional map every vertex's nearest is itself, and the descent
 // from the nearest of a tenth of the vertices must reach it.
 void test_correspondence_search() {
@@ -257,6 +257,24 @@ void test_correspondence_search() {
   }
   check(knn.cols() == 4 && agree == queries.rows(),
         "k nearest: the 4 nearest of " + std::to_string(agree) + " of 50 queries equal a brute-force scan's");
+
+  // all_pairs_nearest over more than one block of queries (128) and of points (512), with every
+  // point twice: the nearest is the scan's, and of two equal points the first.
+  gisym::RowMatrix doubled(1200, 30);
+  doubled << basis.topRows(600), basis.topRows(600);
+  const gisym::RowMatrix many = basis.bottomRows(300);
+  Eigen::VectorXi nearest;
+  Eigen::VectorXd d2;
+  gisym::all_pairs_nearest(many, doubled, nearest, d2);
+  int exact = 0;
+  for (Eigen::Index q = 0; q < many.rows(); ++q) {
+    Eigen::Index best = 0;
+    (doubled.rowwise() - many.row(q)).rowwise().squaredNorm().minCoeff(&best);
+    exact += nearest[q] == best && best < 600 &&
+             std::abs(d2[q] - (doubled.row(best) - many.row(q)).squaredNorm()) <= 1e-12 * many.row(q).squaredNorm();
+  }
+  check(exact == many.rows(), "all-pairs nearest: " + std::to_string(exact) +
+                                  " of 300 queries get the scan's nearest (the first of equal points) and its distance");
 
   std::vector<int> starts;
   for (int v = 0; v < V.rows(); v += 10) starts.push_back(v);

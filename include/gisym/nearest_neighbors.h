@@ -1,4 +1,5 @@
-// Exact nearest neighbours in a signature space: a small wrapper around FLANN's single kd-tree.
+// Nearest neighbours in a signature space: a small wrapper around FLANN's single kd-tree, and
+// the all-pairs search for small point sets.
 #pragma once
 #include <Eigen/Core>
 #include <memory>
@@ -33,5 +34,13 @@ class NearestNeighbors {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Exact nearest neighbours by comparing every query with every point: for each row of `queries`
+// (m x dim), the index of the nearest row of `points` (n x dim; the first on ties) and its
+// squared distance. |a|^2 - 2 a.b + |b|^2 as one matrix product per block of queries: faster
+// than a kd-tree among a few thousand points in dozens of dimensions, or in few dimensions for
+// queries far from every point (those of wrong sign sequences).
+void all_pairs_nearest(const RowMatrix& queries, const RowMatrix& points, Eigen::VectorXi& index,
+                       Eigen::VectorXd& squared_distance);
 
 }  // namespace gisym

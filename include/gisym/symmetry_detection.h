@@ -56,7 +56,7 @@ struct DetectionOptions {
   // How many of the best seeds are refined (TOSCA-5k under Belkin-Sun-Wang, ranked first: 76.5%
   // with 6, 80.4% with 12, for 0.4 s more per 5k mesh; FAUST, SCAPE and TOSCA hires unchanged).
   int seed_count = 12;
-  // The screening sums (E_i, E_ij, seeds, the exhaustive search) use nearest neighbours up to
+  // The screening sums (E_i, E_ij, sign refinement) use nearest neighbours up to
   // (1 + this) times too far: far cheaper for the far-off queries of wrong sequences. Final
   // scores and maps are exact.
   double screening_epsilon = 0.5;
