@@ -285,8 +285,9 @@ def test_detection_on_a_vertex_subsample(gisym_bin, cases, tmp_path, lap):
 def test_belkin_refined_in_either_basis(detect, gisym_bin, cases, tmp_path, refine):
     """Under Belkin-Sun-Wang the maps are refined in the cotangent eigenbasis by default
     (--refine-laplacian cotan), and then the Belkin-Sun-Wang solve computes only the signature's
-    --eigenpairs; with `signature` it computes the refinement's --refine-basis eigenpairs as
-    well. Either way the bent body's symmetry must come out right."""
+    --eigenpairs; with `signature` it computes the refinement's --refine-basis eigenpairs (or
+    the final maps' --final-basis, if more) as well. Either way the bent body's symmetry must
+    come out right."""
     case = cases["bent_body"]
     n = len(case.shape.V)
     out = tmp_path / "out"
@@ -295,7 +296,8 @@ def test_belkin_refined_in_either_basis(detect, gisym_bin, cases, tmp_path, refi
     outputs = validate_outputs(out, n, len(case.shape.F))
     rep = outputs.report
     assert rep["options"]["laplacian"] == "belkin" and rep["options"]["refine-laplacian"] == refine
-    wanted = rep["options"]["eigenpairs"] if refine == "cotan" else rep["options"]["refine-basis"]
+    opts = rep["options"]
+    wanted = opts["eigenpairs"] if refine == "cotan" else max(opts["refine-basis"], opts["final-basis"])
     assert len(rep["eigenvalues"]) == wanted, (len(rep["eigenvalues"]), wanted)
     assert outputs.maps and outputs.report["symmetries"][0]["refined"]
     share = case.share_within(outputs.maps[0], "x_mirror")

@@ -109,8 +109,9 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   // Under Belkin-Sun-Wang the maps are refined in the cotangent eigenbasis (refine_laplacian), and
   // the Belkin-Sun-Wang solve needs only the signature's eigenpairs.
   const bool cotan_refinement = belkin && o.refine_laplacian == RefineLaplacian::Cotan && o.refine_basis > 1;
-  int count = std::min(std::max({o.eigenpairs, o.dims + 2, cotan_refinement ? 0 : o.refine_basis}), n - 1);
-  const int cotan_count = cotan_refinement ? std::min(o.refine_basis, n - 1) : 0;
+  const int basis_count = o.refine_basis > 1 ? std::max(o.refine_basis, o.final_basis) : 0;  // refinement and final maps
+  int count = std::min(std::max({o.eigenpairs, o.dims + 2, cotan_refinement ? 0 : basis_count}), n - 1);
+  const int cotan_count = cotan_refinement ? std::min(basis_count, n - 1) : 0;
   const long direct_nonzeros = o.belkin_eigensolver == BelkinEigensolver::Direct           ? std::numeric_limits<long>::max()
                                : o.belkin_eigensolver == BelkinEigensolver::Preconditioned ? -1
                                                                                            : o.belkin_direct_nonzeros;
@@ -188,6 +189,12 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   const Eigen::Index basis_size =
       std::max<Eigen::Index>(std::min<Eigen::Index>(o.refine_basis, basis_vectors.cols()) - null, 0);
   const Eigen::MatrixXd basis = basis_vectors.middleCols(null, basis_size);
+  // ... and the final maps' larger one (final_basis), empty when not larger.
+  const Eigen::Index final_size = std::max<Eigen::Index>(
+      std::min<Eigen::Index>(std::max(o.refine_basis, o.final_basis), basis_vectors.cols()) - null, 0);
+  const Eigen::MatrixXd final_basis =
+      final_size > basis_size ? Eigen::MatrixXd(basis_vectors.middleCols(null, final_size)) : Eigen::MatrixXd();
+  if (cotan_refinement) cotan.vectors.resize(0, 0);  // copied into the two bases
   // The geodesic distortion gates the refined maps, which are known on the queries
   // only: its sample vertices are queries. One instance, so its distance fields serve the
   // reported maps too.
@@ -208,6 +215,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     };
   // Orientation features of the refinement basis (on the whole mesh: they need its triangles;
   // none with fewer than 2 functions, which detect_symmetries then ignores).
+  // The same for the final basis, which begins with the same functions.
   const OrientationFeatures orientation = orientation_features(V, F, basis, o.detection.orientation_functions);
   const OrientationFeatures orientation_at_points{rows_at(orientation.values), orientation.functions};
   report.detection = detect_symmetries(rows_at(s), point_areas, queries, o.detection, rows_at(basis),
@@ -227,10 +235,17 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     sym.retention = c.retention;
     sym.refined = c.functional_map.size() > 0;
     sym.orientation = c.orientation;
-    const Eigen::VectorXi local = c.functional_map.size() > 0
-                                      ? map_from_functional_map(basis, c.functional_map, geodesic.graph(), points,
-                                                                o.detection.refinement.epsilon, {&orientation, c.orientation})
-                                      : symmetry_correspondence(s, c.signs);
+    Eigen::VectorXi local = c.functional_map.size() > 0
+                                ? map_from_functional_map(basis, c.functional_map, geodesic.graph(), points,
+                                                          o.detection.refinement.epsilon, {&orientation, c.orientation})
+                                : symmetry_correspondence(s, c.signs);
+    if (c.functional_map.size() > 0 && final_basis.size() > 0) {
+      MapRefinementOptions rounds;
+      rounds.first = static_cast<int>(basis_size);
+      rounds.step = o.final_step;
+      rounds.samples = o.final_samples;
+      local = refine_symmetry_map(final_basis, A, geodesic.graph(), local, rounds, {&orientation, c.orientation});
+    }
     sym.map = Eigen::VectorXi::LinSpaced(V_in.rows(), 0, static_cast<int>(V_in.rows()) - 1);
     for (Eigen::Index v = 0; v < local.size(); ++v) sym.map[to_input[v]] = to_input[local[v]];
     sym.fixed_share = fixed_share(local);  // over the processed component

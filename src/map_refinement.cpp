@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <memory>
 #include <numeric>
 
 #include "gisym/nearest_neighbors.h"
@@ -76,13 +77,15 @@ Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C
 }
 
 Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const EdgeGraph& graph,
-                                        const std::vector<int>& starts, double epsilon, const Orientation& orientation) {
+                                        const std::vector<int>& starts, double epsilon, const Orientation& orientation,
+                                        const Eigen::VectorXi* initial) {
   const Eigen::Index n = basis.rows();
   const int K = static_cast<int>(basis.cols());
   std::vector<int> all(static_cast<size_t>(n));
   std::iota(all.begin(), all.end(), 0);
   const RowMatrix rows = basis_rows(basis, all, K, nullptr, orientation);
-  const NearestNeighbors tree(basis_rows(basis, starts, K, nullptr, orientation));
+  std::unique_ptr<NearestNeighbors> tree;
+  if (!initial) tree = std::make_unique<NearestNeighbors>(basis_rows(basis, starts, K, nullptr, orientation));
   Eigen::VectorXi image(n);
   constexpr Eigen::Index block = 1 << 16;  // queries at a time, so that they are never all held
   // Descents from this many of the nearest starts, the best kept. On SHREC'10's 60k-vertex
@@ -94,13 +97,18 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
     std::vector<int> block_vertices(static_cast<size_t>(count));
     std::iota(block_vertices.begin(), block_vertices.end(), static_cast<int>(first));
     const RowMatrix queries = basis_rows(basis, block_vertices, K, &C, orientation);
-    Eigen::MatrixXi nearest;
-    tree.nearest(queries, descents, nearest, epsilon);
+    Eigen::MatrixXi from;  // the vertices each query descends from
+    if (initial) {
+      from = initial->segment(first, count);
+    } else {
+      tree->nearest(queries, descents, from, epsilon);
+      from = from.unaryExpr([&](int k) { return starts[static_cast<size_t>(k)]; });
+    }
     for (Eigen::Index r = 0; r < count; ++r) {
       int image_r = -1;
       double image_d = 0;
-      for (Eigen::Index c = 0; c < nearest.cols(); ++c) {
-        int u = starts[static_cast<size_t>(nearest(r, c))];
+      for (Eigen::Index c = 0; c < from.cols(); ++c) {
+        int u = from(r, c);
         double best = (rows.row(u) - queries.row(r)).squaredNorm();
         int next = u;
         bool moved = true;
@@ -135,8 +143,8 @@ Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::V
   const std::vector<int> on = sample_vertices(static_cast<int>(basis.rows()), options.samples);
   Eigen::VectorXi image(static_cast<Eigen::Index>(on.size()));
   for (size_t r = 0; r < on.size(); ++r) image[static_cast<Eigen::Index>(r)] = map[on[r]];
-  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options, orientation).C, graph, on,
-                                 options.epsilon, orientation);
+  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options, orientation).C, graph, {}, 0,
+                                 orientation, &map);
 }
 
 }  // namespace gisym

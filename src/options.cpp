@@ -170,6 +170,10 @@ const std::vector<OptionSpec>& detect_option_specs() {
                    else if (v == "signature") o.refine_laplacian = RefineLaplacian::Signature;
                    else throw std::invalid_argument("expected cotan or signature, got '" + v + "'");
                  }},
+      GISYM_INT("final-basis", final_basis, 0, 100000,
+                 "eigenfunctions the reported maps are then refined in (at most --refine-basis: not refined further)"),
+      GISYM_INT("final-step", final_step, 1, 100000, "eigenfunctions added per round of that refinement"),
+      GISYM_INT("final-samples", final_samples, 10, 100000000, "vertices that refinement's rounds run on"),
       GISYM_INT("refine-candidates", detection.refine_candidates, 0, 1000,
                  "best distinct candidates whose maps are refined and scored again (0: no refinement)"),
       GISYM_INT("refine-first", detection.refinement.first, 2, 100000, "eigenfunctions of the refinement's first round"),

@@ -74,6 +74,18 @@ struct DetectOptions {
   // symmetries of TOSCA's posed animals were right on 86% of them instead of 80%. It also spares
   // the Belkin-Sun-Wang solve all but the signature's eigenpairs.
   RefineLaplacian refine_laplacian = RefineLaplacian::Cotan;
+  // The reported maps are then refined further, in the first this many eigenfunctions of that
+  // Laplacian (the constant one included; at most refine_basis: not refined further): ZoomOut
+  // rounds from refine_basis up, final_step functions at a time, on final_samples evenly strided
+  // vertices; then each vertex's image by descent along the edges from its image in the smaller
+  // basis (refine_symmetry_map()). The symmetries found, and their order, do not change. On 25
+  // meshes of ../shared/data (FAUST-5k, TOSCA-5k, SCAPE; both Laplacians alike) 100 put 1.3-3.8%
+  // more ground-truth pairs within 0.05 sqrt(area) than 60; it costs 40 more eigenpairs.
+  int final_basis = 100;
+  // ... in rounds of this many more functions (20 lost SCAPE's gain) ...
+  int final_step = 10;
+  // ... on this many vertices (5000 gained 0.9% more on SCAPE than 3000, 2000 0.3% less).
+  int final_samples = 3000;
   // Also write symmetry-<k>.ply: the mesh with per-vertex colours that v and its image share.
   bool colored = false;
   // Refuse, before the big allocations, a mesh whose estimated peak memory (estimate_memory())

@@ -66,12 +66,17 @@ Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C
 // local minima. With `starts` every vertex this is the kd-tree's answer or nearer; with a
 // subsample, the exact nearest for 97% of the vertices on a 60k-vertex mesh, at a cost that
 // grows with #V (a kd-tree among all vertices in dozens of dimensions grew 40x from 160k to
-// 1.28M vertices). With `orientation`, the orientation features are compared too.
+// 1.28M vertices). With `orientation`, the orientation features are compared too. With
+// `initial` (#V), each vertex v descends from initial[v] alone, and `starts` and epsilon are
+// not used: for a C close to that of a known good map.
 Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const EdgeGraph& graph,
-                                        const std::vector<int>& starts, double epsilon, const Orientation& orientation = {});
+                                        const std::vector<int>& starts, double epsilon, const Orientation& orientation = {},
+                                        const Eigen::VectorXi* initial = nullptr);
 
-// Both in one: refines the self-map `map` (#V; map[v] = T(v)) of the mesh whose edges are
-// `graph` and returns the refined map (#V).
+// A good self-map `map` (#V; map[v] = T(v)) of the mesh whose edges are `graph`, refined in a
+// larger basis: the ZoomOut rounds (refine_map_on) on options.samples evenly strided vertices
+// from the first options.first functions of `basis` up to all of them, then every vertex's image
+// by descent from map[v] under the last round's C. Returns the refined map (#V).
 Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const EdgeGraph& graph,
                                     const Eigen::VectorXi& map, const MapRefinementOptions& options = {},
                                     const Orientation& orientation = {});
