@@ -159,3 +159,26 @@ def test_mixtures_become_the_mirror(gisym_bin, data_dir, tmp_path, mesh_id, min_
     assert rep["symmetries"][0]["orientation"] == "reflection"
     assert r["median0"] <= RANKED_FIRST_MEDIAN, "symmetry-0 median error %.3f" % r["median0"]
     assert r["within05"] >= min_within, "symmetry-0: %.1f%% of pairs within 0.05" % (100 * r["within05"])
+
+
+@pytest.mark.parametrize("mesh_id", ["faust_bcicp_5k/tr_reg_000.off", "faust_6890/tr_reg_010.ply"])
+def test_final_basis_sharpens_the_map(gisym_bin, data_dir, tmp_path, mesh_id):
+    """The final refinement (--final-basis 100: the reported maps refined from the 60
+    eigenfunctions of the detection up to 100) changes neither the symmetries nor their order,
+    and puts more of the ground-truth pairs within 0.05 * sqrt(area) than the maps of the 60
+    (--final-basis 60: not refined further). Measured: FAUST-5k tr_reg_000 96.0% against 91.8%,
+    FAUST-6890 tr_reg_010 99.8% against 97.6%; required: at least 1 point more."""
+    mesh = data_dir / mesh_id
+    sym = data_dir / mesh_id.replace(".off", ".sym.txt").replace(".ply", ".sym.txt")
+    if not mesh.is_file() or not sym.is_file():
+        pytest.skip("%s or its ground truth not found" % mesh)
+    fine = evaluate_mesh(mesh, sym, tmp_path / "fine", timeout=300, binary=gisym_bin)
+    coarse = evaluate_mesh(mesh, sym, tmp_path / "coarse", extra=("--final-basis", "60"), timeout=300,
+                           binary=gisym_bin)
+    assert fine["ok"] and coarse["ok"], (fine["error"], coarse["error"])
+    reports = [json.loads((tmp_path / d / "report.json").read_text()) for d in ("fine", "coarse")]
+    assert len(reports[0]["eigenvalues"]) >= 30 and reports[0]["options"]["final-basis"] == 100
+    assert [s["sign_sequence"] for s in reports[0]["symmetries"]] == [s["sign_sequence"] for s in reports[1]["symmetries"]]
+    print("%s: within 0.05 %.1f%% (final basis 100) vs %.1f%% (60)"
+          % (mesh_id, 100 * fine["within05"], 100 * coarse["within05"]))
+    assert fine["within05"] >= coarse["within05"] + 0.01, (fine["within05"], coarse["within05"])
