@@ -214,8 +214,8 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
       return geodesic(map);
     };
   // Orientation features of the refinement basis (on the whole mesh: they need its triangles;
-  // none with fewer than 2 functions, which detect_symmetries then ignores).
-  // The same for the final basis, which begins with the same functions.
+  // none with fewer than 2 functions, which detect_symmetries then ignores); the final basis'
+  // too, which begins with the same functions.
   const OrientationFeatures orientation = orientation_features(V, F, basis, o.detection.orientation_functions);
   const OrientationFeatures orientation_at_points{rows_at(orientation.values), orientation.functions};
   report.detection = detect_symmetries(rows_at(s), point_areas, queries, o.detection, rows_at(basis),
