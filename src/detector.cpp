@@ -186,12 +186,13 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   const Eigen::VectorXd& basis_values = cotan_refinement ? cotan.values : report.eigenvalues;
   const Eigen::MatrixXd& basis_vectors = cotan_refinement ? cotan.vectors : evecs;
   const Eigen::Index null = null_eigenvalues(basis_values);
-  const Eigen::Index basis_size =
-      std::max<Eigen::Index>(std::min<Eigen::Index>(o.refine_basis, basis_vectors.cols()) - null, 0);
+  auto columns = [&](int count) {  // of the first `count` eigenpairs, the non-null ones computed
+    return std::max<Eigen::Index>(std::min<Eigen::Index>(count, basis_vectors.cols()) - null, 0);
+  };
+  const Eigen::Index basis_size = columns(o.refine_basis);
   const Eigen::MatrixXd basis = basis_vectors.middleCols(null, basis_size);
-  // ... and the final maps' larger one (final_basis), empty when not larger.
-  const Eigen::Index final_size = std::max<Eigen::Index>(
-      std::min<Eigen::Index>(std::max(o.refine_basis, o.final_basis), basis_vectors.cols()) - null, 0);
+  // ... and the final maps' larger one (final_basis), empty when not larger or not refining.
+  const Eigen::Index final_size = columns(basis_count);
   const Eigen::MatrixXd final_basis =
       final_size > basis_size ? Eigen::MatrixXd(basis_vectors.middleCols(null, final_size)) : Eigen::MatrixXd();
   if (cotan_refinement) cotan.vectors.resize(0, 0);  // copied into the two bases
