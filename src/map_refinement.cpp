@@ -38,12 +38,12 @@ RowMatrix basis_rows(const Eigen::MatrixXd& basis, const std::vector<int>& verti
   if (oriented && C) G = orientation_transform(*C, orientation.features->functions, orientation.sign);
   for (size_t r = 0; r < vertices.size(); ++r) {
     const Eigen::Index i = static_cast<Eigen::Index>(r);
-    if (C) rows.row(i).head(k) = basis.row(vertices[r]).head(k) * *C;
-    else rows.row(i).head(k) = basis.row(vertices[r]).head(k);
-    if (!oriented) continue;
-    if (C) rows.row(i).tail(extra) = orientation.features->values.row(vertices[r]) * G;
-    else rows.row(i).tail(extra) = orientation.features->values.row(vertices[r]);
+    rows.row(i).head(k) = basis.row(vertices[r]).head(k);
+    if (oriented) rows.row(i).tail(extra) = orientation.features->values.row(vertices[r]);
   }
+  // One product per part, not one per row (a row times C is a slow matrix-vector product).
+  if (C) rows.leftCols(k) = rows.leftCols(k) * *C;
+  if (C && oriented) rows.rightCols(extra) = rows.rightCols(extra) * G;
   return rows;
 }
 

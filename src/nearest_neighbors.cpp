@@ -76,20 +76,22 @@ void NearestNeighbors::within(const RowMatrix& queries, double radius,
   for (size_t r = 0; r < m; ++r) neighbours[r].assign(idx[r].begin(), idx[r].end());
 }
 
-void all_pairs_nearest(const RowMatrix& queries, const RowMatrix& points, Eigen::VectorXi& index,
+void all_pairs_nearest(const RowMatrix& queries_in, const RowMatrix& points_in, Eigen::VectorXi& index,
                        Eigen::VectorXd& squared_distance) {
-  const Eigen::VectorXd point_norms = points.rowwise().squaredNorm();
+  using RowMatrixF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const RowMatrixF queries = queries_in.cast<float>(), points = points_in.cast<float>();
+  const Eigen::VectorXf point_norms = points.rowwise().squaredNorm();
   const Eigen::Index m = queries.rows(), n = points.rows();
-  // Blocks of 128 queries by 512 points: their products (512 KiB) stay in the cache between the
+  // Blocks of 128 queries by 512 points: their products (256 KiB) stay in the cache between the
   // product and the minimum (1.5x faster than whole rows of 5000 points).
   const Eigen::Index query_block = 128, point_block = 512;
   index.setZero(m);
   squared_distance.resize(m);
-  Eigen::MatrixXd dot(std::min(query_block, m), std::min(point_block, n));  // column j: point j's products
-  Eigen::VectorXd nearest(dot.rows());
+  Eigen::MatrixXf dot(std::min(query_block, m), std::min(point_block, n));  // column j: point j's products
+  Eigen::VectorXf nearest(dot.rows());
   for (Eigen::Index start = 0; start < m; start += query_block) {
     const Eigen::Index rows = std::min(query_block, m - start);
-    nearest.head(rows).setConstant(std::numeric_limits<double>::infinity());
+    nearest.head(rows).setConstant(std::numeric_limits<float>::infinity());
     int* best = index.data() + start;
     for (Eigen::Index first = 0; first < n; first += point_block) {
       const Eigen::Index cols = std::min(point_block, n - first);
@@ -99,11 +101,11 @@ void all_pairs_nearest(const RowMatrix& queries, const RowMatrix& points, Eigen:
       // the running minimum over the points runs across the queries, a loop the compiler
       // vectorises (a minimum down each column would not be). The first nearest point is kept.
       for (Eigen::Index j = 0; j < cols; ++j) {
-        const double* column = dot.col(j).data();
-        const double norm = point_norms[first + j];
+        const float* column = dot.col(j).data();
+        const float norm = point_norms[first + j];
         const int point = static_cast<int>(first + j);
         for (Eigen::Index r = 0; r < rows; ++r) {
-          const double distance = norm - 2.0 * column[r];
+          const float distance = norm - 2.0f * column[r];
           const bool nearer = distance < nearest[r];
           nearest[r] = nearer ? distance : nearest[r];
           best[r] = nearer ? point : best[r];
@@ -111,7 +113,7 @@ void all_pairs_nearest(const RowMatrix& queries, const RowMatrix& points, Eigen:
       }
     }
     for (Eigen::Index r = 0; r < rows; ++r)
-      squared_distance[start + r] = std::max(0.0, nearest[r] + queries.row(start + r).squaredNorm());
+      squared_distance[start + r] = (queries_in.row(start + r) - points_in.row(best[r])).squaredNorm();
   }
 }
 

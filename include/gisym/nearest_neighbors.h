@@ -35,11 +35,13 @@ class NearestNeighbors {
   std::unique_ptr<Impl> impl_;
 };
 
-// Exact nearest neighbours by comparing every query with every point: for each row of `queries`
-// (m x dim), the index of the nearest row of `points` (n x dim; the first on ties) and its
-// squared distance. |a|^2 - 2 a.b + |b|^2 as one matrix product per block of queries: faster
-// than a kd-tree among a few thousand points in dozens of dimensions, or in few dimensions for
-// queries far from every point (those of wrong sign sequences).
+// Nearest neighbours by comparing every query with every point: for each row of `queries`
+// (m x dim), the index of the nearest row of `points` (n x dim; the first on ties) and its exact
+// squared distance. |b|^2 - 2 a.b as one matrix product per block of queries, in single
+// precision (twice the products per instruction): of two points whose squared distances differ by
+// less than about 1e-7 (|a|^2 + |b|^2) either may be returned. Faster than a kd-tree among a few
+// thousand points in dozens of dimensions, or in few dimensions for queries far from every point
+// (those of wrong sign sequences).
 void all_pairs_nearest(const RowMatrix& queries, const RowMatrix& points, Eigen::VectorXi& index,
                        Eigen::VectorXd& squared_distance);
 
