@@ -39,6 +39,7 @@ add_library(gisym SHARED
   src/read_mesh.cpp
   src/mesh_file_checks.cpp
   src/validate_mesh.cpp
+  src/simplify_mesh.cpp
   src/memory_estimate.cpp
   src/edge_graph.cpp
   src/laplacian.cpp
@@ -52,6 +53,7 @@ add_library(gisym SHARED
   src/correspondence.cpp
   src/orientation_features.cpp
   src/map_refinement.cpp
+  src/mesh_transfer.cpp
   src/geodesic_distortion.cpp
   src/detector.cpp
   src/options.cpp

@@ -182,3 +182,39 @@ def test_final_basis_sharpens_the_map(gisym_bin, data_dir, tmp_path, mesh_id):
     print("%s: within 0.05 %.1f%% (final basis 100) vs %.1f%% (60)"
           % (mesh_id, 100 * fine["within05"], 100 * coarse["within05"]))
     assert fine["within05"] >= coarse["within05"] + 0.01, (fine["within05"], coarse["within05"])
+
+
+def test_simplified_solve_maps_every_vertex(gisym_bin, data_dir, tmp_path):
+    """--solve-vertices 5000 on FAUST-6890 tr_reg_010 (6,890 vertices): the Laplacian, the
+    spectrum and the detection run on its simplification to about 5,000 vertices, the report
+    says so, and the map of every input vertex, carried back and refined on the full mesh, is as
+    accurate as the full solve's (measured: 99.6% of the ground-truth pairs within 0.05 *
+    sqrt(area) against 99.8%; required: 95%). The simplified mesh's eigenvalues are its own:
+    the cotangent ones within 5% of the full mesh's (measured: at most 4.1%, mostly under 1%)."""
+    mesh_id = "faust_6890/tr_reg_010.ply"
+    mesh, sym = data_dir / mesh_id, data_dir / "faust_6890/tr_reg_010.sym.txt"
+    if not mesh.is_file() or not sym.is_file():
+        pytest.skip("%s or its ground truth not found" % mesh)
+    simplified = evaluate_mesh(mesh, sym, tmp_path / "simplified", extra=("--solve-vertices", "5000"), timeout=300,
+                               binary=gisym_bin)
+    assert simplified["ok"], simplified["error"]
+    report = json.loads((tmp_path / "simplified" / "report.json").read_text())
+    assert report["mesh"]["used_vertices"] == 6890 and abs(report["mesh"]["solved_vertices"] - 5000) <= 100
+    assert any("simplification" in n for n in report["notes"]), report["notes"]
+    print("%s solved on %d vertices: within 0.05 %.1f%%, median %.4f"
+          % (mesh_id, report["mesh"]["solved_vertices"], 100 * simplified["within05"], simplified["median0"]))
+    assert simplified["median0"] <= RANKED_FIRST_MEDIAN and simplified["within05"] >= 0.95
+
+    runs = {}
+    for name, vertices in (("cotan-full", "0"), ("cotan-simplified", "5000")):
+        out = tmp_path / name
+        res = run_gisym(["detect", mesh, "-o", out, "--quiet", "--laplacian", "cotan", "--solve-vertices", vertices],
+                        timeout=300, binary=gisym_bin)
+        assert res.returncode == 0, res.stderr
+        runs[name] = json.loads((out / "report.json").read_text())
+    full = runs["cotan-full"]["eigenvalues"][1:16]
+    coarse = runs["cotan-simplified"]["eigenvalues"][1:16]
+    assert runs["cotan-full"]["mesh"]["solved_vertices"] == 6890
+    worst = max(abs(c - f) / f for c, f in zip(coarse, full))
+    print("cotangent eigenvalues 1-15, simplified against full: at most %.1f%% apart" % (100 * worst))
+    assert worst <= 0.05

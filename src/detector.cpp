@@ -5,13 +5,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <memory>
+#include <numeric>
 
 #include "gisym/correspondence.h"
 #include "gisym/error.h"
 #include "gisym/geodesic_distortion.h"
 #include "gisym/laplacian.h"
+#include "gisym/mesh_transfer.h"
 #include "gisym/orientation_features.h"
 #include "gisym/restricted_signature.h"
+#include "gisym/simplify_mesh.h"
 
 namespace gisym {
 namespace {
@@ -99,9 +103,34 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   if (V.rows() < needed)
     throw input_error(path, "has " + std::to_string(V.rows()) + " usable vertices; at least " +
                                 std::to_string(needed) + " are needed for " + std::to_string(o.dims) + " eigenpairs");
-  const Eigen::RowVector3d centroid = V.colwise().mean();
-  V = (V.rowwise() - centroid) / std::sqrt(surface_area(V, F));
+  auto to_unit_area = [](Eigen::MatrixXd& X, const Eigen::MatrixXi& T) {
+    const Eigen::RowVector3d centroid = X.colwise().mean();
+    X = (X.rowwise() - centroid) / std::sqrt(surface_area(X, T));
+  };
+  to_unit_area(V, F);
   timer.done("validate");
+
+  // 1b. A large mesh is solved on its simplification: V, F become it, and the component itself
+  // is kept in V_full, F_full for step 6.
+  Eigen::MatrixXd V_full;
+  Eigen::MatrixXi F_full;
+  MeshTransfer transfer;
+  if (o.solve_vertices > 0 && V.rows() > o.solve_vertices) {
+    progress("simplify: " + std::to_string(V.rows()) + " to about " + std::to_string(o.solve_vertices) + " vertices");
+    Eigen::MatrixXd Vc;
+    Eigen::MatrixXi Fc;
+    if (simplify_mesh(V, F, o.solve_vertices, Vc, Fc)) {
+      transfer = mesh_transfer(V, Vc, Fc);  // in V's frame, before Vc is scaled
+      V_full = std::move(V);
+      F_full = std::move(F);
+      V = std::move(Vc);
+      F = std::move(Fc);
+      to_unit_area(V, F);
+    }
+    timer.done("simplify");
+  }
+  const bool simplified = V_full.rows() > 0;
+  report.solved_vertices = static_cast<int>(V.rows());
 
   // Refuse now, not when the allocator gives out, a problem that would not fit.
   const int n = static_cast<int>(V.rows());
@@ -117,6 +146,10 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
                                                                                            : o.belkin_direct_nonzeros;
   report.memory = estimate_memory(V, F, belkin, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, direct_nonzeros, count,
                                   cotan_count);
+  if (simplified) {  // step 6's interpolated basis and its rows with the orientation features, per full vertex
+    report.memory.transfer = 8.0 * static_cast<double>(V_full.rows()) * (2.0 * std::max(basis_count, 1) + 40.0);
+    report.memory.total += report.memory.transfer;
+  }
   if (report.memory.total > static_cast<double>(o.max_memory))
     throw Error(ErrorKind::Computation, path + ": needs an estimated " + format_size(report.memory.total) +
                                             " of memory, more than --max-memory " + format_size(static_cast<double>(o.max_memory)));
@@ -225,6 +258,19 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.
+  // On a simplified mesh: the basis the maps end in (the final one, or the refinement's) and the
+  // orientation features, interpolated on the full mesh.
+  const Eigen::MatrixXd& end_basis = final_basis.size() > 0 ? final_basis : basis;
+  Eigen::MatrixXd full_basis;
+  OrientationFeatures full_orientation;
+  std::unique_ptr<EdgeGraph> full_graph;
+  if (simplified) {
+    full_basis = transfer.interpolation * end_basis;
+    full_orientation = {transfer.interpolation * orientation.values, orientation.functions};
+    full_graph = std::make_unique<EdgeGraph>(V_full, F_full);
+  }
+  std::vector<int> every_vertex(static_cast<size_t>(n));
+  std::iota(every_vertex.begin(), every_vertex.end(), 0);
   for (const int k : report.detection.symmetries) {
     const Candidate& c = report.detection.candidates[static_cast<size_t>(k)];
     Symmetry sym;
@@ -247,11 +293,22 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
       rounds.samples = o.final_samples;
       local = refine_symmetry_map(final_basis, A, geodesic.graph(), local, rounds, {&orientation, c.orientation});
     }
+    if (o.distortion_sources > 0) sym.distortion = geodesic(local);  // on the mesh solved on
+    if (simplified) {
+      // Each full vertex descends from the image of its simplified vertex under the functional
+      // map of the simplified mesh's map (unrefined maps: that image).
+      Eigen::VectorXi full = transferred_map(transfer, local);
+      if (c.functional_map.size() > 0) {
+        const Eigen::MatrixXd C =
+            refine_map_on(end_basis, A, every_vertex, local, {static_cast<int>(end_basis.cols())}).C;
+        full = map_from_functional_map(full_basis, C, *full_graph, {}, 0, {&full_orientation, c.orientation}, &full);
+      }
+      local = std::move(full);
+    }
     sym.map = Eigen::VectorXi::LinSpaced(V_in.rows(), 0, static_cast<int>(V_in.rows()) - 1);
     for (Eigen::Index v = 0; v < local.size(); ++v) sym.map[to_input[v]] = to_input[local[v]];
     sym.fixed_share = fixed_share(local);  // over the processed component
     sym.involution_share = involution_share(local);
-    if (o.distortion_sources > 0) sym.distortion = geodesic(local);
     report.symmetries.push_back(std::move(sym));
   }
   timer.done("correspondence");

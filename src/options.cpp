@@ -160,6 +160,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
                    else if (v == "energy") o.detection.rank_by_score = false;
                    else throw std::invalid_argument("expected score or energy, got '" + v + "'");
                  }},
+      GISYM_INT("solve-vertices", solve_vertices, 0, 100000000,
+                 "meshes of more vertices are solved on a simplification to about N vertices, the maps carried back to every vertex (0: never)"),
       GISYM_INT("refine-basis", refine_basis, 0, 100000,
                  "eigenfunctions the maps are refined in, ZoomOut-style (0: the paper's nearest-neighbour map)"),
       OptionSpec{"refine-laplacian", "cotan|signature",

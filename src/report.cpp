@@ -113,6 +113,11 @@ std::vector<std::string> notes(const DetectReport& r, const DetectOptions& optio
     out.push_back("the largest of " + std::to_string(r.mesh.components) + " components was processed; the " +
                   std::to_string(r.mesh.vertices - r.used_vertices - r.mesh.unreferenced_vertices) +
                   " vertices of the others map to themselves");
+  if (r.solved_vertices < r.used_vertices)
+    out.push_back("solved on a simplification of the mesh to " + std::to_string(r.solved_vertices) + " of its " +
+                  std::to_string(r.used_vertices) +
+                  " vertices (--solve-vertices): the eigenvalues, the signature and the distortions are the "
+                  "simplified mesh's; the maps were carried back to every vertex and refined there");
   if (r.null_eigenvalues > 1)
     out.push_back("the Laplacian has " + std::to_string(r.null_eigenvalues) +
                   " zero eigenvalues: its kernel does not connect the mesh (a seam of edges longer than its radius; "
@@ -139,7 +144,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     << ", \"degenerate_faces\": " << r.mesh.degenerate_faces << ", \"unreferenced_vertices\": " << r.mesh.unreferenced_vertices
     << ", \"duplicate_vertices\": " << r.mesh.duplicate_vertices
     << ", \"used_vertices\": " << r.used_vertices << ", \"used_largest_component\": " << boolean(r.used_largest_component)
-    << "},\n";
+    << ", \"solved_vertices\": " << r.solved_vertices << "},\n";
   j << "  \"options\": {";
   bool first = true;
   for (const auto& spec : detect_option_specs()) {
@@ -153,7 +158,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
   j << "  \"memory\": {\"estimate\": " << num(std::round(r.memory.total)) << ", \"limit\": " << options.max_memory
     << ", \"laplacian_nonzeros\": " << num(std::round(r.memory.laplacian_nonzeros))
     << ", \"factor_nonzeros\": " << num(std::round(r.memory.factor_nonzeros)) << ", \"assembly\": " << num(std::round(r.memory.assembly))
-    << ", \"solve\": " << num(std::round(r.memory.solve)) << "},\n";
+    << ", \"solve\": " << num(std::round(r.memory.solve)) << ", \"transfer\": " << num(std::round(r.memory.transfer)) << "},\n";
   j << "  \"eigensolver\": {\"iterations\": " << r.spectrum.iterations << ", \"operations\": " << r.spectrum.operations
     << ", \"max_residual\": " << num(r.spectrum.max_residual)
     << ", \"max_error_estimate\": " << num(r.spectrum.max_error_estimate) << "},\n";

@@ -13,11 +13,13 @@
 #include "gisym/laplace_spectrum.h"
 #include "gisym/laplacian.h"
 #include "gisym/map_refinement.h"
+#include "gisym/mesh_transfer.h"
 #include "gisym/nearest_neighbors.h"
 #include "gisym/negative_eigenfunctions.h"
 #include "gisym/orientation_features.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/sign_sequence.h"
+#include "gisym/simplify_mesh.h"
 #include "gisym/validate_mesh.h"
 
 namespace {
@@ -292,6 +294,45 @@ void test_correspondence_search() {
                                    std::to_string(image.size()) + " vertices reach themselves from a tenth of them");
 }
 
+// simplify_mesh and mesh_transfer on the area-1 ellipsoid (2562 vertices) simplified to 800:
+// about that many vertices, still a closed surface (Euler characteristic 2) of nearly the same
+// area; the interpolation's rows are convex weights whose interpolated coarse positions lie
+// within a coarse edge of the full vertices; the identity carried back moves no vertex farther
+// than a coarse edge.
+void test_simplify_and_transfer() {
+  Eigen::MatrixXd V, Vc;
+  Eigen::MatrixXi F, Fc;
+  area_one_ellipsoid(V, F);
+  check(!gisym::simplify_mesh(V, F, static_cast<int>(V.rows()), Vc, Fc) && Vc.rows() == 0,
+        "simplify: a mesh of no more than the target's vertices is left as it is");
+  const bool done = gisym::simplify_mesh(V, F, 800, Vc, Fc);
+  Eigen::VectorXi labels;
+  const int components = done ? gisym::connected_components(static_cast<int>(Vc.rows()), Fc, labels) : 0;
+  const long euler = static_cast<long>(Vc.rows()) - static_cast<long>(Fc.rows()) * 3 / 2 + static_cast<long>(Fc.rows());
+  const double area = done ? gisym::surface_area(Vc, Fc) : 0;
+  check(done && std::abs(Vc.rows() - 800) <= 40 && components == 1 && euler == 2 && std::abs(area - 1) < 0.03,
+        "simplify: " + std::to_string(V.rows()) + " -> " + std::to_string(Vc.rows()) + " vertices (target 800), " +
+            std::to_string(components) + " component, Euler characteristic " + std::to_string(euler) + ", area " +
+            std::to_string(area));
+  double edge = 0;
+  for (Eigen::Index f = 0; f < Fc.rows(); ++f) edge += (Vc.row(Fc(f, 0)) - Vc.row(Fc(f, 1))).norm();
+  edge /= static_cast<double>(std::max<Eigen::Index>(Fc.rows(), 1));
+  const gisym::MeshTransfer transfer = gisym::mesh_transfer(V, Vc, Fc);
+  const Eigen::VectorXd sums = transfer.interpolation * Eigen::VectorXd::Ones(Vc.rows());
+  bool convex = sums.size() == V.rows() && (sums.array() - 1).abs().maxCoeff() < 1e-12;
+  for (Eigen::Index r = 0; r < transfer.interpolation.outerSize(); ++r)
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(transfer.interpolation, r); it; ++it)
+      convex = convex && it.value() >= 0;
+  const double apart = (transfer.interpolation * Vc - V).rowwise().norm().maxCoeff();
+  const Eigen::VectorXi moved = gisym::transferred_map(transfer, Eigen::VectorXi::LinSpaced(Vc.rows(), 0, static_cast<int>(Vc.rows()) - 1));
+  double farthest = 0;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) farthest = std::max(farthest, (V.row(moved[v]) - V.row(v)).norm());
+  check(convex && apart < edge && farthest < 1.5 * edge,
+        "transfer: convex weights; interpolated positions within " + std::to_string(apart / edge) +
+            " coarse edges of the vertices; the carried identity moves a vertex at most " +
+            std::to_string(farthest / edge) + " coarse edges");
+}
+
 int main() {
   test_non_repeated();
   test_signature();
@@ -312,6 +353,7 @@ int main() {
   test_belkin_spectrum();
   test_correspondence_search();
   test_orientation_features();
+  test_simplify_and_transfer();
   std::printf("%d passed, %d failed\n", checks - failures, failures);
   return failures == 0 ? 0 : 1;
 }

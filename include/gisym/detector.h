@@ -50,6 +50,13 @@ struct DetectOptions {
   double repeat_tolerance = 0.02;
   // Spectral shift of the shift-invert eigensolver, on the mesh scaled to area 1.
   double shift = -1e-2;
+  // A mesh of more vertices is simplified to about this many (simplify_mesh(): CGAL's edge
+  // collapse) and the Laplacian, the spectrum, the signature, the detection and the maps are
+  // computed on the simplified mesh; each map is then carried back to every input vertex and
+  // refined there, by descent along the input's edges in the final basis interpolated on it
+  // (mesh_transfer()). 0: never simplified. The eigenvalues reported are then the simplified
+  // mesh's (see README.md, "Large meshes", for how far they are from the full mesh's).
+  int solve_vertices = 10000;
   // Detection works on at most this many (evenly strided) vertices: its nearest-neighbour
   // searches and refinement run among them; the sign sequences and functional maps it finds then
   // map every vertex.
@@ -118,6 +125,7 @@ struct DetectReport {
   ReadInfo read;
   MeshInfo mesh;
   int used_vertices = 0;            // vertices in the processed component
+  int solved_vertices = 0;          // ... and in the mesh solved on: its simplification (solve_vertices), or itself
   bool used_largest_component = false;
   Eigen::VectorXd eigenvalues;      // of the area-1 mesh, ascending, the constant one first
   MemoryEstimate memory;

@@ -14,7 +14,8 @@ struct MemoryEstimate {
                                   // cotangent Laplacian's where K is not factored (LOBPCG)
   double assembly = 0;            // building K
   double solve = 0;               // the eigensolves: matrices, factors, Lanczos bases, eigenvectors, LOBPCG's blocks
-  double total = 0;               // process + mesh + the larger of assembly and solve
+  double transfer = 0;            // a simplified mesh's maps carried to the full mesh (DetectOptions::solve_vertices)
+  double total = 0;               // process + mesh + the larger of assembly and solve, + transfer
 };
 
 // Estimates the peak resident memory of detecting the symmetries of V (#V x 3, area 1), F
