@@ -264,13 +264,14 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   Eigen::MatrixXd full_basis;
   OrientationFeatures full_orientation;
   std::unique_ptr<EdgeGraph> full_graph;
+  std::vector<int> every_vertex;  // of the simplified mesh
   if (simplified) {
     full_basis = transfer.interpolation * end_basis;
     full_orientation = {transfer.interpolation * orientation.values, orientation.functions};
     full_graph = std::make_unique<EdgeGraph>(V_full, F_full);
+    every_vertex.resize(static_cast<size_t>(n));
+    std::iota(every_vertex.begin(), every_vertex.end(), 0);
   }
-  std::vector<int> every_vertex(static_cast<size_t>(n));
-  std::iota(every_vertex.begin(), every_vertex.end(), 0);
   for (const int k : report.detection.symmetries) {
     const Candidate& c = report.detection.candidates[static_cast<size_t>(k)];
     Symmetry sym;

@@ -122,7 +122,7 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_INT("distortion-targets", distortion_targets, 1, 10000000, "target vertices of the reported geodesic distortion"),
       GISYM_FLAG("colored", colored,
                  "also write symmetry-<k>.ply, the mesh coloured so that each vertex and its image share a colour"),
-      OptionSpec{"export-matrices", "DIR", "debugging: write K and M of the area-1 mesh to DIR/K.mtx, DIR/M.mtx (Matrix Market)",
+      OptionSpec{"export-matrices", "DIR", "debugging: write K and M of the area-1 mesh solved on (its simplification, see --solve-vertices) to DIR/K.mtx, DIR/M.mtx (Matrix Market)",
                  [](const DetectOptions& o) { return o.export_matrices; },
                  [](DetectOptions& o, const std::string& v) {
                    if (v.empty()) throw std::invalid_argument("expected a directory");

@@ -99,7 +99,7 @@ struct DetectOptions {
   // Refuse, before the big allocations, a mesh whose estimated peak memory (estimate_memory())
   // exceeds this many bytes. The default depends on the machine: 80% of its physical memory.
   std::uint64_t max_memory = default_memory_limit();
-  // Debugging: write K and M (the mesh scaled to area 1) to this directory as Matrix Market files
+  // Debugging: write K and M (of the mesh solved on, scaled to area 1) to this directory as Matrix Market files
   // K.mtx and M.mtx (empty: not written), so that other eigensolvers can be run on the very same matrices.
   std::string export_matrices;
   DetectionOptions detection;
