@@ -307,3 +307,39 @@ def test_real_mesh_with_bad_triangles(gisym_bin, data_dir, tmp_path):
     edge_path = dijkstra(G, indices=targets)[inverse.ravel(), sample[:, 0]].mean() / np.sqrt(total_area(V, F))
     ratio = out["identity"]["mean"] / edge_path
     assert 0.8 < ratio < 1.0, (out["identity"]["mean"], edge_path)
+
+
+def test_long_tube_beyond_heat_underflow(gisym_bin, tmp_path):
+    """An open tube 800 rings long (9,600 vertices, ~800 edges end to end): from one end, CGAL's
+    heat (time step: the mean edge squared) underflows to zero at the other, where its distances
+    come out as the largest double. eval then solves on simplifications (half the vertices at a
+    time) until every distance is finite, says so (geodesic_vertices), and the distances along a
+    generator line, where the geodesic is the axial distance, match it: measured on 4,804
+    vertices, 0.9% above it on the mean and the median; required within 3%."""
+    around, rings = 12, 800
+    radius = 1.0
+    spacing = 2 * np.pi * radius / around
+    k, a = np.meshgrid(np.arange(rings), np.arange(around), indexing="ij")
+    angle = 2 * np.pi * (a + 0.5 * (k % 2)) / around
+    V = np.stack([radius * np.cos(angle), radius * np.sin(angle), spacing * k], axis=-1).reshape(-1, 3)
+    F = []
+    for r in range(rings - 1):
+        for c in range(around):
+            p, q = r * around + c, r * around + (c + 1) % around
+            s, t = p + around, q + around
+            F += [[p, q, s], [q, t, s]] if r % 2 == 0 else [[p, q, t], [p, t, s]]
+    F = np.array(F)
+    write_off(tmp_path / "tube.off", V, F)
+    write_map(tmp_path / "identity.txt", np.arange(len(V)))
+    sources = np.arange(0, rings, 20) * around  # vertex 0 of every 20th ring, to vertex 0 of ring 0
+    (tmp_path / "tube.sym.txt").write_text("".join("%d 0\n" % i for i in sources))
+    ev = eval_json(gisym_bin, tmp_path / "tube.off", [tmp_path / "identity.txt"], tmp_path / "tube.sym.txt",
+                   "--max-pairs", "0")
+    area = total_area(V, F)
+    axial = V[sources, 2] / np.sqrt(area)
+    got = ev["maps"][0]["errors"]
+    print("tube: geodesics on %d of %d vertices; mean %.4f (axial %.4f), median %.4f (axial %.4f)"
+          % (ev["geodesic_vertices"], len(V), got["mean"], axial.mean(), got["median"], np.median(axial)))
+    assert 0 < ev["geodesic_vertices"] < len(V)
+    assert got["mean"] is not None and abs(got["mean"] - axial.mean()) <= 0.03 * axial.mean()
+    assert abs(got["median"] - np.median(axial)) <= 0.03 * np.median(axial)

@@ -132,6 +132,7 @@ Evaluation evaluate_maps(const std::string& mesh_path, const std::vector<std::st
   HeatGeodesics geodesics(V, F);
   const std::vector<Eigen::VectorXd> errors = pair_errors(geodesics, maps, pairs, std::sqrt(e.mesh.area));
   e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  e.geodesic_vertices = geodesics.simplified_vertices();
 
   e.pairs = static_cast<int>(pairs.rows());
   std::vector<int> targets(pairs.col(1).data(), pairs.col(1).data() + pairs.rows());

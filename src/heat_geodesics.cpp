@@ -7,10 +7,13 @@
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <array>
 #include <limits>
 
 #include "gisym/error.h"
+#include "gisym/mesh_transfer.h"
+#include "gisym/simplify_mesh.h"
 #include "gisym/validate_mesh.h"
 
 namespace gisym {
@@ -23,12 +26,45 @@ using HeatSolver =
 SurfaceMesh::Vertex_index vertex(Eigen::Index k) { return SurfaceMesh::Vertex_index(static_cast<SurfaceMesh::size_type>(k)); }
 }  // namespace
 
-// One connected component as a CGAL mesh with its factored heat solver.
+// One connected component as a CGAL mesh with its factored heat solver: of the component
+// itself, or of its simplification (`transfer` then maps the component's vertices onto it).
 struct HeatGeodesics::Component {
-  Eigen::VectorXi to_input;  // input index of mesh vertex k, for the component's own vertices
-  SurfaceMesh mesh;          // then duplicates of singular vertices, if any
+  Eigen::VectorXi to_input;  // input index of component vertex k
+  Eigen::MatrixXd V;         // the component ...
+  Eigen::MatrixXi F;
+  std::unique_ptr<MeshTransfer> transfer;  // ... and, when solved on a simplification, how it sits on it
+  SurfaceMesh mesh;          // the mesh solved on; then duplicates of singular vertices, if any
   std::unique_ptr<HeatSolver> solver;
   SurfaceMesh::Property_map<SurfaceMesh::Vertex_index, double> distance;
+
+  // Builds the solver on (Vs, Fs): the component, or its simplification.
+  void build(const Eigen::MatrixXd& Vs, const Eigen::MatrixXi& Fs) {
+    std::vector<Kernel::Point_3> points;
+    for (Eigen::Index k = 0; k < Vs.rows(); ++k) points.emplace_back(Vs(k, 0), Vs(k, 1), Vs(k, 2));
+    std::vector<std::array<size_t, 3>> triangles;
+    for (Eigen::Index f = 0; f < Fs.rows(); ++f) triangles.push_back({size_t(Fs(f, 0)), size_t(Fs(f, 1)), size_t(Fs(f, 2))});
+    // Orients the triangles and duplicates singular vertices (appended after the others), so
+    // that a halfedge mesh exists; mesh vertex k is point k.
+    CGAL::Polygon_mesh_processing::orient_polygon_soup(points, triangles);
+    solver.reset();
+    mesh = SurfaceMesh();
+    CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, mesh);
+    distance = mesh.add_property_map<SurfaceMesh::Vertex_index, double>("v:distance", 0).first;
+    solver = std::make_unique<HeatSolver>(mesh);
+  }
+  // Distances from component vertex `source` to every component vertex (false: some are not finite).
+  bool solve(int source, Eigen::VectorXd& out) {
+    const int from = transfer ? transfer->coarse[source] : source;
+    solver->clear_sources();
+    solver->add_source(vertex(from));
+    solver->estimate_geodesic_distances(distance);
+    const Eigen::Index solved = transfer ? transfer->interpolation.cols() : V.rows();
+    Eigen::VectorXd d(solved);
+    for (Eigen::Index k = 0; k < solved; ++k) d[k] = distance[vertex(k)];
+    out = transfer ? Eigen::VectorXd(transfer->interpolation * d) : d;
+    // CGAL writes the largest double where its distance is not a number.
+    return (out.array() < std::numeric_limits<double>::max()).all();
+  }
 };
 
 HeatGeodesics::HeatGeodesics(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F)
@@ -46,33 +82,33 @@ Eigen::VectorXd HeatGeodesics::distances(int source) {
     return out;
   }
   auto& c = components_[static_cast<size_t>(label)];
+  Eigen::VectorXd d;
   try {
     if (!c) {
-      auto built = std::make_unique<Component>();
-      Eigen::MatrixXd Vc;
-      Eigen::MatrixXi Fc;
-      extract_component(V_, F_, labels_, label, Vc, Fc, built->to_input);
-      std::vector<Kernel::Point_3> points;
-      for (Eigen::Index k = 0; k < Vc.rows(); ++k) points.emplace_back(Vc(k, 0), Vc(k, 1), Vc(k, 2));
-      std::vector<std::array<size_t, 3>> triangles;
-      for (Eigen::Index f = 0; f < Fc.rows(); ++f)
-        triangles.push_back({size_t(Fc(f, 0)), size_t(Fc(f, 1)), size_t(Fc(f, 2))});
-      // Orients the triangles and duplicates singular vertices (appended after the others), so
-      // that a halfedge mesh exists; mesh vertex k is point k.
-      CGAL::Polygon_mesh_processing::orient_polygon_soup(points, triangles);
-      CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, built->mesh);
-      built->distance = built->mesh.add_property_map<SurfaceMesh::Vertex_index, double>("v:distance", 0).first;
-      built->solver = std::make_unique<HeatSolver>(built->mesh);
-      for (Eigen::Index k = 0; k < built->to_input.size(); ++k) local_[built->to_input[k]] = static_cast<int>(k);
-      c = std::move(built);
+      c = std::make_unique<Component>();
+      extract_component(V_, F_, labels_, label, c->V, c->F, c->to_input);
+      for (Eigen::Index k = 0; k < c->to_input.size(); ++k) local_[c->to_input[k]] = static_cast<int>(k);
+      c->build(c->V, c->F);
     }
-    c->solver->clear_sources();
-    c->solver->add_source(vertex(local_[source]));
-    c->solver->estimate_geodesic_distances(c->distance);
+    // CGAL's heat step is the mean edge squared, and the heat falls off about as exp(-d / edge):
+    // on a mesh some 700 edges across it underflows to zero far from the source, whose gradients
+    // then normalise to NaN (a FAUST body subdivided to 441k vertices). The component is then
+    // solved on simplifications of half as many vertices until every distance is finite.
+    while (!c->solve(local_[source], d)) {
+      const Eigen::Index solved = c->transfer ? c->transfer->interpolation.cols() : c->V.rows();
+      Eigen::MatrixXd Vs;
+      Eigen::MatrixXi Fs;
+      if (solved < 2000 || !simplify_mesh(c->V, c->F, static_cast<int>(solved / 2), Vs, Fs))
+        throw computation_error("heat method", "distances from vertex " + std::to_string(source) +
+                                                   " are not finite, and the mesh cannot be simplified further");
+      c->transfer = std::make_unique<MeshTransfer>(mesh_transfer(c->V, Vs, Fs));
+      c->build(Vs, Fs);
+      simplified_vertices_ = std::max(simplified_vertices_, static_cast<int>(Vs.rows()));
+    }
   } catch (const CGAL::Failure_exception& e) {
     throw computation_error("heat method", e.what());
   }
-  for (Eigen::Index k = 0; k < c->to_input.size(); ++k) out[c->to_input[k]] = c->distance[vertex(k)];
+  for (Eigen::Index k = 0; k < c->to_input.size(); ++k) out[c->to_input[k]] = d[k];
   return out;
 }
 

@@ -215,6 +215,7 @@ std::string evaluation_json(const Evaluation& e) {
     j << (m ? ",\n    " : "\n    ") << "{\"file\": " << quote(e.map_paths[m]) << ", \"errors\": " << summary(e.maps[m]) << "}";
   j << "\n  ],\n  \"identity\": " << summary(e.identity) << ",\n";
   j << "  \"best\": " << quote(e.map_paths[static_cast<size_t>(e.best)]) << ",\n";
+  j << "  \"geodesic_vertices\": " << e.geodesic_vertices << ",\n";
   j << "  \"seconds\": " << num(e.seconds) << "\n}\n";
   return j.str();
 }

@@ -49,6 +49,8 @@ struct Evaluation {
   ErrorSummary identity;                      // the identity map: the floor any map must beat
   int best = 0;                               // index of the map with the lowest mean (then median) error
   double seconds = 0;                         // geodesics and errors, reading excluded
+  int geodesic_vertices = 0;                  // > 0: geodesics solved on a simplification of this many
+                                              // vertices (HeatGeodesics::simplified_vertices())
 };
 
 // Reads the mesh (read_mesh, validate_mesh; several components allowed), the pairs and every map,

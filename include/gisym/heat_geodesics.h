@@ -24,6 +24,13 @@ class HeatGeodesics {
   // "heat method") when CGAL fails.
   Eigen::VectorXd distances(int source);
 
+  // Where the heat underflows far from a source (CGAL's time step is the mean edge squared; a mesh
+  // some 700 edges across is too fine), a component is solved on its simplification (simplify_mesh,
+  // half the vertices at a time until every distance is finite) and the distances interpolated
+  // back: accurate to about an edge of the simplification. The most vertices such a
+  // simplification has; 0 while every component is solved as it is.
+  int simplified_vertices() const { return simplified_vertices_; }
+
  private:
   struct Component;
   Eigen::MatrixXd V_;
@@ -31,6 +38,7 @@ class HeatGeodesics {
   Eigen::VectorXi labels_;  // connected_components() labels
   Eigen::VectorXi local_;   // index of each vertex within its component's mesh (once built)
   std::vector<std::unique_ptr<Component>> components_;
+  int simplified_vertices_ = 0;
 };
 
 }  // namespace gisym

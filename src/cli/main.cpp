@@ -246,6 +246,9 @@ int eval(const std::vector<std::string>& args) {
               e.mesh_path.c_str(), e.mesh.vertices, e.mesh.components, e.mesh.components == 1 ? "" : "s",
               e.truth_path.c_str(), e.pairs, e.truth_pairs, e.targets, e.seconds);
   std::printf("pair error = geodesic distance(predicted image, true image) / sqrt(area)\n");
+  if (e.geodesic_vertices > 0)
+    std::printf("geodesics on a simplification to %d vertices: the heat method underflows on the mesh itself\n",
+                e.geodesic_vertices);
   std::string head = "map";
   size_t width = 8;
   for (const auto& p : e.map_paths) width = std::max(width, p.size());
