@@ -2,15 +2,11 @@
 #include "gisym/heat_geodesics.h"
 
 #include <CGAL/Heat_method_3/Surface_mesh_geodesic_distances_3.h>
-#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
-#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
-#include <CGAL/Simple_cartesian.h>
-#include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
-#include <array>
 #include <limits>
 
+#include "cgal_surface_mesh.h"
 #include "gisym/error.h"
 #include "gisym/mesh_transfer.h"
 #include "gisym/simplify_mesh.h"
@@ -18,8 +14,6 @@
 
 namespace gisym {
 namespace {
-using Kernel = CGAL::Simple_cartesian<double>;
-using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 using HeatSolver =
     CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<SurfaceMesh, CGAL::Heat_method_3::Intrinsic_Delaunay>;
 
@@ -39,28 +33,21 @@ struct HeatGeodesics::Component {
 
   // Builds the solver on (Vs, Fs): the component, or its simplification.
   void build(const Eigen::MatrixXd& Vs, const Eigen::MatrixXi& Fs) {
-    std::vector<Kernel::Point_3> points;
-    for (Eigen::Index k = 0; k < Vs.rows(); ++k) points.emplace_back(Vs(k, 0), Vs(k, 1), Vs(k, 2));
-    std::vector<std::array<size_t, 3>> triangles;
-    for (Eigen::Index f = 0; f < Fs.rows(); ++f) triangles.push_back({size_t(Fs(f, 0)), size_t(Fs(f, 1)), size_t(Fs(f, 2))});
-    // Orients the triangles and duplicates singular vertices (appended after the others), so
-    // that a halfedge mesh exists; mesh vertex k is point k.
-    CGAL::Polygon_mesh_processing::orient_polygon_soup(points, triangles);
     solver.reset();
-    mesh = SurfaceMesh();
-    CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, mesh);
+    to_surface_mesh(Vs, Fs, mesh);  // duplicated singular vertices lengthen paths across them
     distance = mesh.add_property_map<SurfaceMesh::Vertex_index, double>("v:distance", 0).first;
     solver = std::make_unique<HeatSolver>(mesh);
   }
+  // Vertices of the mesh solved on, duplicates left out.
+  Eigen::Index solved_vertices() const { return transfer ? transfer->interpolation.cols() : V.rows(); }
   // Distances from component vertex `source` to every component vertex (false: some are not finite).
   bool solve(int source, Eigen::VectorXd& out) {
     const int from = transfer ? transfer->coarse[source] : source;
     solver->clear_sources();
     solver->add_source(vertex(from));
     solver->estimate_geodesic_distances(distance);
-    const Eigen::Index solved = transfer ? transfer->interpolation.cols() : V.rows();
-    Eigen::VectorXd d(solved);
-    for (Eigen::Index k = 0; k < solved; ++k) d[k] = distance[vertex(k)];
+    Eigen::VectorXd d(solved_vertices());
+    for (Eigen::Index k = 0; k < d.size(); ++k) d[k] = distance[vertex(k)];
     out = transfer ? Eigen::VectorXd(transfer->interpolation * d) : d;
     // CGAL writes the largest double where its distance is not a number.
     return (out.array() < std::numeric_limits<double>::max()).all();
@@ -95,7 +82,7 @@ Eigen::VectorXd HeatGeodesics::distances(int source) {
     // then normalise to NaN (a FAUST body subdivided to 441k vertices). The component is then
     // solved on simplifications of half as many vertices until every distance is finite.
     while (!c->solve(local_[source], d)) {
-      const Eigen::Index solved = c->transfer ? c->transfer->interpolation.cols() : c->V.rows();
+      const Eigen::Index solved = c->solved_vertices();
       Eigen::MatrixXd Vs;
       Eigen::MatrixXi Fs;
       if (solved < 2000 || !simplify_mesh(c->V, c->F, static_cast<int>(solved / 2), Vs, Fs))
