@@ -98,6 +98,8 @@ USAGE_CASES = {
     "max_symmetries_negative": ["--max-symmetries", "-1"],
     "negative_threshold_nan": ["--negative-threshold", "nan"],
     "missing_value": ["--dims"],
+    "solve_vertices_below_dims": ["--solve-vertices", "17"],  # the default d = 15 needs 18
+    "solve_vertices_negative": ["--solve-vertices", "-1"],
 }
 
 

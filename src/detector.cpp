@@ -79,6 +79,8 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     if (progress_) progress_(m);
   };
   if (o.dims < 1) throw Error(ErrorKind::Computation, "options: dims must be at least 1");
+  if (o.solve_vertices > 0 && o.solve_vertices < least_vertices(o))
+    throw Error(ErrorKind::Computation, "options: solve_vertices must be 0 or at least dims + 3");
   DetectReport report;
   report.mesh_path = path;
   report.read = read;
@@ -99,7 +101,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   extract_component(V_in, F_all, labels, keep, V, F, to_input);
   report.used_largest_component = components > 1;
   report.used_vertices = static_cast<int>(V.rows());
-  const int needed = o.dims + 3;
+  const int needed = least_vertices(o);
   if (V.rows() < needed)
     throw input_error(path, "has " + std::to_string(V.rows()) + " usable vertices; at least " +
                                 std::to_string(needed) + " are needed for " + std::to_string(o.dims) + " eigenpairs");

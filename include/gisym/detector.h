@@ -55,7 +55,8 @@ struct DetectOptions {
   // computed on the simplified mesh; each map is then carried back to every input vertex and
   // refined there, by descent along the input's edges in the final basis interpolated on it
   // (mesh_transfer()). 0: never simplified. The eigenvalues reported are then the simplified
-  // mesh's (see README.md, "Large meshes", for how far they are from the full mesh's).
+  // mesh's (see README.md, "Large meshes", for how far they are from the full mesh's). At least
+  // least_vertices().
   int solve_vertices = 10000;
   // Detection works on at most this many (evenly strided) vertices: its nearest-neighbour
   // searches and refinement run among them; the sign sequences and functional maps it finds then
@@ -137,6 +138,10 @@ struct DetectReport {
   std::vector<Symmetry> symmetries;  // best first
   std::vector<std::pair<std::string, double>> timings;  // stage -> seconds
 };
+
+// The fewest vertices a mesh needs for `options.dims` eigenpairs: an input mesh with fewer is
+// refused (exit 3), and so is a --solve-vertices below it (exit 2).
+inline int least_vertices(const DetectOptions& options) { return options.dims + 3; }
 
 class Detector {
  public:

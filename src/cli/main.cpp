@@ -154,6 +154,10 @@ int detect(const std::vector<std::string>& args) {
     }
     meshes.push_back(a);
   }
+  // A bound that depends on another option (--dims), checked once every option is read.
+  if (options.solve_vertices > 0 && options.solve_vertices < gisym::least_vertices(options))
+    throw UsageError{"--solve-vertices: expected 0 or at least " + std::to_string(gisym::least_vertices(options)) +
+                     " (--dims + 3), got " + std::to_string(options.solve_vertices)};
   if (!list.empty()) {
     const std::vector<std::string> listed = read_list(list);
     meshes.insert(meshes.end(), listed.begin(), listed.end());
