@@ -24,7 +24,12 @@ if(GISYM_NATIVE)
   endif()
 endif()
 
-# Dependencies: all from Debian 12's packages (scripts/setup installs them).
+# Dependencies: all from Debian 12's packages (scripts/setup installs them). OpenMesh's config
+# files ask for a policy version older than CMake 4 still supports; give them the oldest it does
+# (Debian 12's own CMake, 3.25, needs nothing).
+if(CMAKE_VERSION VERSION_GREATER_EQUAL 4.0 AND NOT DEFINED CMAKE_POLICY_VERSION_MINIMUM)
+  set(CMAKE_POLICY_VERSION_MINIMUM 3.5)
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Spectra REQUIRED)
 find_package(OpenMesh REQUIRED)           # no version file is shipped: no version argument

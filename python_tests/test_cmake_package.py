@@ -28,8 +28,7 @@ def test_find_package_consumer(tmp_path):
         prefix.glob("lib*/cmake/gisym/gisymConfig.cmake"))
     consumer = tmp_path / "consumer"
     run(["cmake", "-S", os.path.join(ROOT, "tests", "consumer"), "-B", str(consumer),
-         "-DCMAKE_PREFIX_PATH=" + str(prefix), "-DCMAKE_BUILD_TYPE=Release",
-         "-DCMAKE_POLICY_VERSION_MINIMUM=3.5"])
+         "-DCMAKE_PREFIX_PATH=" + str(prefix), "-DCMAKE_BUILD_TYPE=Release"])
     run(["cmake", "--build", str(consumer)])
     shape = make("two_symmetries")
     mesh = tmp_path / "shape.off"
