@@ -263,6 +263,23 @@ def test_mobius_default_options_terminate(gisym_bin, cases, tmp_path):
     assert res.returncode in (0, 4), res.stderr
 
 
+def test_unorientable_mesh_is_solved_unsimplified(gisym_bin, cases, tmp_path):
+    """CGAL's simplification needs an oriented halfedge mesh, which the Moebius strip cannot be
+    without a cut: with --solve-vertices below its vertex count it is solved at full size, and
+    the report must say so rather than leave the user to wonder why it was not simplified."""
+    import json
+
+    case = cases["mobius"]
+    n = len(case.shape.V)
+    out = tmp_path / "out"
+    res = run_gisym(["detect", case.path, "-o", out, "--quiet", "--laplacian", "cotan", "--dims", "4",
+                     "--solve-vertices", str(n // 2)], timeout=120)
+    assert res.returncode == 0, res.stderr
+    rep = json.load(open(out / "report.json"))
+    assert rep["mesh"]["solved_vertices"] == n
+    assert any(note.startswith("solved at full size, not simplified") for note in rep["notes"]), rep["notes"]
+
+
 @pytest.mark.parametrize("lap", LAPLACIANS)
 def test_detection_on_a_vertex_subsample(gisym_bin, cases, tmp_path, lap):
     """--search-points below the vertex count: detection searches and refines among an evenly

@@ -118,6 +118,10 @@ std::vector<std::string> notes(const DetectReport& r, const DetectOptions& optio
                   std::to_string(r.used_vertices) +
                   " vertices (--solve-vertices): the eigenvalues, the signature and the distortions are the "
                   "simplified mesh's; the maps were carried back to every vertex and refined there");
+  else if (options.solve_vertices > 0 && r.used_vertices > options.solve_vertices)
+    out.push_back("solved at full size, not simplified to --solve-vertices " + std::to_string(options.solve_vertices) +
+                  ": the mesh cannot be made an oriented halfedge mesh without cutting it (it is non-orientable or "
+                  "has a pinched vertex or edge), which CGAL's simplification needs");
   if (r.null_eigenvalues > 1)
     out.push_back("the Laplacian has " + std::to_string(r.null_eigenvalues) +
                   " zero eigenvalues: its kernel does not connect the mesh (a seam of edges longer than its radius; "
