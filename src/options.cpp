@@ -94,7 +94,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  }},
       OptionSpec{"belkin-eigensolver", "auto|preconditioned|direct",
                  "Belkin-Sun-Wang eigensolver: LOBPCG preconditioned by the cotangent Laplacian, a direct "
-                 "factorisation, or auto (direct up to --belkin-direct-nonzeros)",
+                 "factorisation, or auto (preconditioned when the cotangent refinement basis is computed, else direct up to "
+                 "--belkin-direct-nonzeros)",
                  [](const DetectOptions& o) {
                    return std::string(o.belkin_eigensolver == BelkinEigensolver::Auto             ? "auto"
                                       : o.belkin_eigensolver == BelkinEigensolver::Preconditioned ? "preconditioned"
@@ -106,7 +107,7 @@ const std::vector<OptionSpec>& detect_option_specs() {
                    else if (v == "direct") o.belkin_eigensolver = BelkinEigensolver::Direct;
                    else throw std::invalid_argument("expected auto, preconditioned or direct, got '" + v + "'");
                  }},
-      OptionSpec{"belkin-direct-nonzeros", "N", "auto: the most non-zeros of a Belkin-Sun-Wang matrix solved directly",
+      OptionSpec{"belkin-direct-nonzeros", "N", "auto without the cotangent refinement basis: the most non-zeros of a Belkin-Sun-Wang matrix solved directly",
                  [](const DetectOptions& o) { return std::to_string(o.belkin_direct_nonzeros); },
                  [](DetectOptions& o, const std::string& v) { o.belkin_direct_nonzeros = parse_int(v, 0, 2000000000); }},
       GISYM_INT("eigenpairs", eigenpairs, 2, 100000, "eigenpairs computed first (more while fewer than d are non-repeated)"),

@@ -33,9 +33,13 @@ struct DetectOptions {
   // Belkin-Sun-Wang eigensolver: preconditioned (LOBPCG from the cotangent eigenvectors,
   // preconditioned by the cotangent Laplacian's Cholesky factor; never factors the BSW matrix,
   // whose ~200-1000 non-zeros a row make its factor large and slow), direct (shift-invert around
-  // a Cholesky factorisation of the BSW matrix itself) or auto: direct while the matrix has at
-  // most belkin_direct_nonzeros non-zeros (measured faster there: 5k vertices, 0.9M non-zeros:
-  // 0.6 s direct, 0.9 s preconditioned; 10k, 3.1M: 3.6 s direct, 2.0 s preconditioned).
+  // a Cholesky factorisation of the BSW matrix itself) or auto: preconditioned when the maps are
+  // refined in the cotangent eigenbasis (refine_laplacian), which LOBPCG then reuses (faster at
+  // every size measured, 30 pairs: 5k vertices 0.21 s against 0.23 direct, 6890 0.32 against 0.37,
+  // 10k 0.35 against 0.87, eigenvalues within 5e-6); else direct while the matrix has at most
+  // belkin_direct_nonzeros non-zeros (measured faster there when LOBPCG must compute its own
+  // cotangent start: 5k, 0.9M non-zeros: 0.6 s direct, 0.9 s preconditioned; 10k, 3.1M: 3.6 s
+  // direct, 2.0 s preconditioned).
   BelkinEigensolver belkin_eigensolver = BelkinEigensolver::Auto;
   long belkin_direct_nonzeros = 2000000;
   // Eigenpairs computed first (the constant one included); more are computed while fewer than
