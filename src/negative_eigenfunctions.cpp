@@ -13,12 +13,12 @@ namespace {
 // data pattern, where both patterns take |s| on every coordinate but `keep` and the queries also
 // negate `flip` (one of `keep`).
 double flip_energy(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std::vector<int>& queries,
-                   const std::vector<int>& keep, int flip, double epsilon) {
+                   const std::vector<int>& keep, int flip) {
   Eigen::MatrixXd data = s.cwiseAbs();
   for (const int c : keep) data.col(c) = s.col(c);
   SignSequence signs(static_cast<size_t>(s.cols()), 1);
   signs[static_cast<size_t>(flip)] = -1;
-  return sign_sequence_energy(NearestNeighbors(RowMatrix(data)), data, w, queries, signs, epsilon);
+  return sign_sequence_energy(data, w, queries, signs);
 }
 
 // The cost of negating coordinate c at every query point: sum_q w_q 4 s_c(q)^2.
@@ -31,13 +31,12 @@ double flip_cost(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std::
 }  // namespace
 
 std::vector<EigenfunctionTest> negative_eigenfunctions(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
-                                                       const std::vector<int>& queries, double threshold,
-                                                       double epsilon) {
+                                                       const std::vector<int>& queries, double threshold) {
   std::vector<EigenfunctionTest> tests;
   for (int i = 0; i < signature.cols(); ++i) {
     EigenfunctionTest t;
     t.coordinate = i;
-    t.energy = flip_energy(signature, w, queries, {i}, i, epsilon);
+    t.energy = flip_energy(signature, w, queries, {i}, i);
     t.normalized = t.energy / flip_cost(signature, w, queries, i);
     t.negative = t.normalized <= threshold;
     tests.push_back(t);
@@ -47,15 +46,15 @@ std::vector<EigenfunctionTest> negative_eigenfunctions(const Eigen::MatrixXd& si
 
 std::vector<CouplingTest> couple_eigenfunctions(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
                                                 const std::vector<int>& queries, const std::vector<int>& negative,
-                                                double threshold, double epsilon) {
+                                                double threshold) {
   std::vector<CouplingTest> tests;
   for (size_t a = 0; a < negative.size(); ++a)
     for (size_t b = a + 1; b < negative.size(); ++b) {
       CouplingTest t;
       t.i = negative[a];
       t.j = negative[b];
-      t.energy_ij = flip_energy(signature, w, queries, {t.i, t.j}, t.j, epsilon) / flip_cost(signature, w, queries, t.j);
-      t.energy_ji = flip_energy(signature, w, queries, {t.i, t.j}, t.i, epsilon) / flip_cost(signature, w, queries, t.i);
+      t.energy_ij = flip_energy(signature, w, queries, {t.i, t.j}, t.j) / flip_cost(signature, w, queries, t.j);
+      t.energy_ji = flip_energy(signature, w, queries, {t.i, t.j}, t.i) / flip_cost(signature, w, queries, t.i);
       t.coupled = t.energy_ij > threshold && t.energy_ji > threshold;
       tests.push_back(t);
     }

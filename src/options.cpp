@@ -190,8 +190,6 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_INT("max-symmetries", detection.max_symmetries, 1, 1000, "most symmetries reported"),
       GISYM_INT("seed-dims", detection.seed_dims, 0, 16, "leading coordinates searched exhaustively for seeds (0: off)"),
       GISYM_INT("seed-count", detection.seed_count, 1, 1000, "best seeds refined"),
-      GISYM_REAL("screening-epsilon", detection.screening_epsilon, 0, 10,
-                 "approximate nearest neighbours (up to 1+X too far) in the screening sums; 0: exact"),
       GISYM_INT("refine-iterations", detection.refine_iterations, 0, 1000, "rounds of sign refinement"),
       GISYM_FLAG("exhaustive", detection.exhaustive, "also rank all 2^d sequences on a subsample (section 4)"),
       GISYM_INT("exhaustive-samples", detection.exhaustive_samples, 10, 1000000, "vertices in the exhaustive search's subsample"),

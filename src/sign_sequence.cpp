@@ -23,12 +23,11 @@ RowMatrix signed_queries(const Eigen::MatrixXd& signature, const std::vector<int
   return q;
 }
 
-double sign_sequence_energy(const NearestNeighbors& tree, const Eigen::MatrixXd& signature,
-                            const Eigen::VectorXd& weights, const std::vector<int>& queries,
-                            const SignSequence& signs, double epsilon) {
+double sign_sequence_energy(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
+                            const std::vector<int>& queries, const SignSequence& signs) {
   Eigen::VectorXi index;
   Eigen::VectorXd d2;
-  tree.nearest(signed_queries(signature, queries, signs), index, d2, epsilon);
+  all_pairs_nearest(signed_queries(signature, queries, signs), RowMatrix(signature), index, d2);
   double energy = 0;
   for (size_t r = 0; r < queries.size(); ++r) energy += weights[queries[r]] * d2[static_cast<Eigen::Index>(r)];
   return energy;

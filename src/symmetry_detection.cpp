@@ -30,8 +30,8 @@ std::vector<int> subsample(const std::vector<int>& items, int count) {
   return out;
 }
 
-// The scoring context: the signature, its kd-tree over every vertex, and two query sets: all
-// the queries (for scores) and a subsample of them (for the many maps sign refinement needs).
+// The scoring context: the signature (every vertex) and two query sets: all the queries (for
+// scores) and a subsample of them (for the many maps sign refinement needs).
 struct Scorer {
   const Eigen::MatrixXd& s;
   const Eigen::VectorXd& w;
@@ -39,7 +39,6 @@ struct Scorer {
   std::vector<int> coarse_positions;  // positions in `queries` of ...
   std::vector<int> coarse;            // ... a subsample of the queries
   RowMatrix rows;                     // the signature, row-major
-  NearestNeighbors tree;              // ... and its kd-tree
   mutable std::map<SignSequence, std::pair<Eigen::VectorXi, Eigen::VectorXd>> cache;  // over `queries`
 
   const Eigen::MatrixXd& basis;
@@ -49,16 +48,14 @@ struct Scorer {
   Scorer(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count,
          const Eigen::MatrixXd& basis_, const Eigen::VectorXd& basis_evals_, const OrientationFeatures* orientation_)
       : s(s_), w(w_), queries(q_), coarse_positions(sample_vertices(static_cast<int>(q_.size()), coarse_count)),
-        coarse(subsample(q_, coarse_count)), rows(s_), tree(rows), basis(basis_),
+        coarse(subsample(q_, coarse_count)), rows(s_), basis(basis_),
         basis_evals(basis_evals_), orientation(orientation_) {}
 
-  // The map the signs induce on `on` (its nearest neighbours) and the squared distances: exact
-  // (all pairs: the kd-tree is slow for the far-off queries of wrong sequences) or, with
-  // epsilon > 0, from the kd-tree.
+  // The map the signs induce on `on` (its nearest neighbours, exact: all pairs, faster than a
+  // kd-tree in d dimensions and for the far-off queries of wrong sequences) and the squared distances.
   void induced_map(const SignSequence& signs, const std::vector<int>& on, Eigen::VectorXi& map,
-                   Eigen::VectorXd& d2, double epsilon = 0) const {
-    if (epsilon > 0) tree.nearest(signed_queries(s, on, signs), map, d2, epsilon);
-    else all_pairs_nearest(signed_queries(s, on, signs), rows, map, d2);
+                   Eigen::VectorXd& d2) const {
+    all_pairs_nearest(signed_queries(s, on, signs), rows, map, d2);
   }
   const std::pair<Eigen::VectorXi, Eigen::VectorXd>& full_map(const SignSequence& signs) const {
     auto it = cache.find(signs);
@@ -212,20 +209,28 @@ struct Scorer {
     return out;
   }
 
+  // The rows of X at the queries, for products with a whole matrix at once (a row times a
+  // matrix is a slow matrix-vector product).
+  Eigen::MatrixXd rows_at_queries(const Eigen::MatrixXd& X) const {
+    Eigen::MatrixXd out(static_cast<Eigen::Index>(queries.size()), X.cols());
+    for (size_t r = 0; r < queries.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = X.row(queries[r]);
+    return out;
+  }
+
   // How the map carries the orientation features, measured on the queries: the correlation of
   // g o T with g G(C, +1) (orientation_transform), -1 for a reflection, +1 for a rotation. The
   // refinement's orientation term only pulls towards its sign: a map the eigenfunctions fix
   // clearly (an egg's half-turn) stays what it is.
   double orientation_measure(const Eigen::MatrixXd& C, const Eigen::VectorXi& map) const {
-    const Eigen::MatrixXd G = orientation_transform(C, orientation->functions, 1);
+    const Eigen::MatrixXd carried = rows_at_queries(orientation->values) * orientation_transform(C, orientation->functions, 1);
     double cross = 0, moved = 0, predicted = 0;
     for (size_t r = 0; r < queries.size(); ++r) {
       const int q = queries[r];
-      const Eigen::RowVectorXd carried = orientation->values.row(q) * G;
-      const auto image = orientation->values.row(map[static_cast<Eigen::Index>(r)]);
-      cross += w[q] * image.dot(carried);
+      const Eigen::Index k = static_cast<Eigen::Index>(r);
+      const auto image = orientation->values.row(map[k]);
+      cross += w[q] * image.dot(carried.row(k));
       moved += w[q] * image.squaredNorm();
-      predicted += w[q] * carried.squaredNorm();
+      predicted += w[q] * carried.row(k).squaredNorm();
     }
     return moved > 0 && predicted > 0 ? cross / std::sqrt(moved * predicted) : 0.0;
   }
@@ -236,12 +241,13 @@ struct Scorer {
   // identity; unlike E(S), it does not penalise eigenfunctions that T mixes rather than negates.
   double functional_score(const Eigen::MatrixXd& C, const Eigen::VectorXi& map) const {
     const Eigen::ArrayXd inv = basis_evals.array().inverse();
+    const Eigen::MatrixXd moved = rows_at_queries(basis) * C;
     double num = 0, den = 0;
     for (size_t r = 0; r < queries.size(); ++r) {
       const int q = queries[r];
-      const Eigen::RowVectorXd moved = basis.row(q) * C;
-      num += w[q] * ((moved - basis.row(map[static_cast<Eigen::Index>(r)])).array().square() * inv.transpose()).sum();
-      den += w[q] * ((moved - basis.row(q)).array().square() * inv.transpose()).sum();
+      const Eigen::Index k = static_cast<Eigen::Index>(r);
+      num += w[q] * ((moved.row(k) - basis.row(map[k])).array().square() * inv.transpose()).sum();
+      den += w[q] * ((moved.row(k) - basis.row(q)).array().square() * inv.transpose()).sum();
     }
     return den > 0 ? num / den : 1.0;
   }
@@ -249,11 +255,11 @@ struct Scorer {
   // Alternates "map from the signs" and "signs from the map" (on the coarse queries) until the
   // signs are a fixed point: an exact symmetry's sequence is one, and a sequence that is right on
   // the robust low coordinates pulls the others into place.
-  SignSequence refine(SignSequence signs, int iterations, double epsilon) const {
+  SignSequence refine(SignSequence signs, int iterations) const {
     Eigen::VectorXi map;
     Eigen::VectorXd d2;
     for (int it = 0; it < iterations; ++it) {
-      induced_map(signs, coarse, map, d2, epsilon);
+      induced_map(signs, coarse, map, d2);
       const Eigen::VectorXd corr = correlations(map, coarse);
       SignSequence next(signs.size());
       for (size_t i = 0; i < signs.size(); ++i) next[i] = corr[static_cast<Eigen::Index>(i)] < 0 ? -1 : 1;
@@ -316,15 +322,14 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   if (orientation && orientation->functions < 2) orientation = nullptr;
 
   const Scorer scorer(signature, weights, queries, 1000, eigenbasis, eigenvalues, orientation);
-  const double eps = options.screening_epsilon;
 
   // Sections 4.1 and 4.2 (on the coarse queries): potentially negative eigenfunctions, coupling, groups.
-  result.eigenfunctions = negative_eigenfunctions(signature, weights, scorer.coarse, options.negative_threshold, eps);
+  result.eigenfunctions = negative_eigenfunctions(signature, weights, scorer.coarse, options.negative_threshold);
   std::vector<int> negative;
   for (const auto& t : result.eigenfunctions)
     if (t.negative) negative.push_back(t.coordinate);
   result.couplings =
-      couple_eigenfunctions(signature, weights, scorer.coarse, negative, options.coupling_threshold, eps);
+      couple_eigenfunctions(signature, weights, scorer.coarse, negative, options.coupling_threshold);
   result.groups = coupling_groups(negative, result.couplings);
 
   std::map<SignSequence, Candidate> pool;
@@ -334,7 +339,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   };
   auto add_refined = [&](const SignSequence& signs, const std::string& source) {
     add(signs, source);
-    add(scorer.refine(signs, options.refine_iterations, eps), source + "+refined");
+    add(scorer.refine(signs, options.refine_iterations), source + "+refined");
   };
 
   // The paper's candidates: one sequence per group, and the compositions of two groups.

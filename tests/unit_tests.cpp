@@ -196,8 +196,7 @@ void test_negative_eigenfunctions() {
         "E_1, E_2 of the even coordinates are large (" + std::to_string(tests[1].normalized) + ", " +
             std::to_string(tests[2].normalized) + ")");
   const gisym::SignSequence mirror = {-1, 1, 1};
-  const gisym::NearestNeighbors tree{gisym::RowMatrix(s)};
-  const double e = gisym::sign_sequence_energy(tree, s, w, all, mirror);
+  const double e = gisym::sign_sequence_energy(s, w, all, mirror);
   check(e < 1e-20, "E(S) of the mirror's sign sequence is 0 (" + std::to_string(e) + ")");
   const Eigen::VectorXi map = gisym::symmetry_correspondence(s, mirror);
   bool exact = true;

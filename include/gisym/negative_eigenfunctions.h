@@ -15,11 +15,9 @@ struct EigenfunctionTest {
 
 // E_i for every coordinate of `signature` (#V x d), queries over `queries` with weights `w`.
 // s_i^+(p) keeps coordinate i and takes the absolute value of the others; s_i^- also negates i.
-// epsilon: nearest neighbours may be up to (1 + epsilon) times too far (0: exact; see
-// NearestNeighbors::nearest), which bounds the overestimate of each E_i by (1 + epsilon)^2.
+// The nearest neighbours are exact (sign_sequence_energy).
 std::vector<EigenfunctionTest> negative_eigenfunctions(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
-                                                       const std::vector<int>& queries, double threshold,
-                                                       double epsilon = 0);
+                                                       const std::vector<int>& queries, double threshold);
 
 // The coupling test of two potentially negative coordinates i < j.
 struct CouplingTest {
@@ -32,7 +30,7 @@ struct CouplingTest {
 // E_ij and E_ji for every pair of coordinates in `negative` (ascending coordinates).
 std::vector<CouplingTest> couple_eigenfunctions(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
                                                 const std::vector<int>& queries, const std::vector<int>& negative,
-                                                double threshold, double epsilon = 0);
+                                                double threshold);
 
 // Joins coupled pairs that share a coordinate until the groups are disjoint (paper, 4.2);
 // a negative coordinate coupled with none is a group of its own. Groups sorted, ascending.

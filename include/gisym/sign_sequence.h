@@ -20,12 +20,11 @@ RowMatrix apply_signs(const Eigen::MatrixXd& signature, const SignSequence& sign
 // The same for the rows `queries` only: row r is S . s(queries[r]).
 RowMatrix signed_queries(const Eigen::MatrixXd& signature, const std::vector<int>& queries, const SignSequence& signs);
 
-// E(S) = sum_{q in queries} w_q min_p ||S . s(q) - s(p)||^2, the nearest neighbours taken in
-// `tree` (built over the rows of the signature). w: per-vertex weights (the vertex areas).
-// epsilon > 0: approximate neighbours, at most (1 + epsilon) times too far (a cheap screening).
-double sign_sequence_energy(const NearestNeighbors& tree, const Eigen::MatrixXd& signature,
-                            const Eigen::VectorXd& weights, const std::vector<int>& queries,
-                            const SignSequence& signs, double epsilon = 0);
+// E(S) = sum_{q in queries} w_q min_p ||S . s(q) - s(p)||^2, p over every row of the signature
+// (exact: all_pairs_nearest, faster than a kd-tree in d = 15 dimensions). w: per-vertex weights
+// (the vertex areas).
+double sign_sequence_energy(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
+                            const std::vector<int>& queries, const SignSequence& signs);
 
 // The cost of matching every point to itself, sum_q w_q ||S . s(q) - s(q)||^2
 // = sum_q w_q sum_{i: S_i = -1} 4 s_i(q)^2. E(S) / this is 0 for an exact symmetry and about 1

@@ -56,10 +56,6 @@ struct DetectionOptions {
   // How many of the best seeds are refined (TOSCA-5k under Belkin-Sun-Wang, ranked first: 76.5%
   // with 6, 80.4% with 12, for 0.4 s more per 5k mesh; FAUST, SCAPE and TOSCA hires unchanged).
   int seed_count = 12;
-  // The screening sums (E_i, E_ij, sign refinement) use nearest neighbours up to
-  // (1 + this) times too far: far cheaper for the far-off queries of wrong sequences. Final
-  // scores and maps are exact.
-  double screening_epsilon = 0.5;
   // Sign refinement: at most this many rounds of "map from the signs, then signs from the map".
   int refine_iterations = 8;
   // Also rank all 2^d sequences on a subsample (section 4's exhaustive search; slow for d > 16).
