@@ -143,14 +143,9 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   const int basis_count = o.refine_basis > 1 ? std::max(o.refine_basis, o.final_basis) : 0;  // refinement and final maps
   int count = std::min(std::max({o.eigenpairs, o.dims + 2, cotan_refinement ? 0 : basis_count}), n - 1);
   const int cotan_count = cotan_refinement ? std::min(basis_count, n - 1) : 0;
-  // The most non-zeros of a Belkin-Sun-Wang matrix factored directly. auto: none when the
-  // refinement's cotangent eigenpairs are computed anyway, since they start and precondition
-  // LOBPCG (DetectOptions::belkin_eigensolver).
-  const long direct_nonzeros = o.belkin_eigensolver == BelkinEigensolver::Direct           ? std::numeric_limits<long>::max()
-                               : o.belkin_eigensolver == BelkinEigensolver::Preconditioned ? -1
-                               : cotan_refinement && cotan_count >= count + 5              ? -1
-                                                                                           : o.belkin_direct_nonzeros;
-  report.memory = estimate_memory(V, F, belkin, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, direct_nonzeros, count,
+  const bool preconditioned = belkin && (o.belkin_eigensolver == BelkinEigensolver::Preconditioned ||
+                                         (o.belkin_eigensolver == BelkinEigensolver::Auto && n > o.belkin_direct_vertices));
+  report.memory = estimate_memory(V, F, belkin, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, preconditioned, count,
                                   cotan_count);
   if (simplified) {  // step 6's interpolated basis and its rows with the orientation features, per full vertex
     report.memory.transfer = 8.0 * static_cast<double>(V_full.rows()) * (2.0 * std::max(basis_count, 1) + 40.0);
@@ -180,7 +175,6 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     progress("eigensolve: " + std::to_string(cotan_count) + " cotangent eigenpairs (the refinement's basis)");
     cotan = cotan_spectrum(V, F, cotan_count, o.shift);
   }
-  const bool preconditioned = belkin && K.nonZeros() > direct_nonzeros;
   for (;;) {
     progress("eigensolve: " + std::to_string(count) + " eigenpairs");
     if (preconditioned) {

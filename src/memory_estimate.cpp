@@ -36,7 +36,7 @@ DirectSolve direct_solve(double n, double nonzeros, int count) {
 }  // namespace
 
 MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool belkin, double hs,
-                               double rho, bool geodesic, long direct_nonzeros, int eigenpairs, int basis_pairs) {
+                               double rho, bool geodesic, bool preconditioned, int eigenpairs, int basis_pairs) {
   const double n = static_cast<double>(V.rows()), faces = static_cast<double>(F.rows());
   const double cotan_nonzeros = n + 3 * faces;  // the diagonal and each of the ~3F/2 edges twice
   MemoryEstimate e;
@@ -56,7 +56,6 @@ MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
   }
   // The cotangent eigenvectors computed besides the signature's: the refinement's basis, and
   // LOBPCG's start.
-  const bool preconditioned = belkin && e.laplacian_nonzeros > static_cast<double>(direct_nonzeros);
   const int cotan_pairs = preconditioned ? std::max(eigenpairs + 5, basis_pairs) : basis_pairs;
   const DirectSolve cotan = direct_solve(n, cotan_nonzeros, cotan_pairs);
   const double cotan_vectors = 8 * n * cotan_pairs;

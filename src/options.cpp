@@ -94,8 +94,7 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  }},
       OptionSpec{"belkin-eigensolver", "auto|preconditioned|direct",
                  "Belkin-Sun-Wang eigensolver: LOBPCG preconditioned by the cotangent Laplacian, a direct "
-                 "factorisation, or auto (preconditioned when the cotangent refinement basis is computed, else direct up to "
-                 "--belkin-direct-nonzeros)",
+                 "factorisation, or auto (direct up to --belkin-direct-vertices)",
                  [](const DetectOptions& o) {
                    return std::string(o.belkin_eigensolver == BelkinEigensolver::Auto             ? "auto"
                                       : o.belkin_eigensolver == BelkinEigensolver::Preconditioned ? "preconditioned"
@@ -107,9 +106,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
                    else if (v == "direct") o.belkin_eigensolver = BelkinEigensolver::Direct;
                    else throw std::invalid_argument("expected auto, preconditioned or direct, got '" + v + "'");
                  }},
-      OptionSpec{"belkin-direct-nonzeros", "N", "auto without the cotangent refinement basis: the most non-zeros of a Belkin-Sun-Wang matrix solved directly",
-                 [](const DetectOptions& o) { return std::to_string(o.belkin_direct_nonzeros); },
-                 [](DetectOptions& o, const std::string& v) { o.belkin_direct_nonzeros = parse_int(v, 0, 2000000000); }},
+      GISYM_INT("belkin-direct-vertices", belkin_direct_vertices, 0, 2000000000,
+                 "auto: the most vertices (of the mesh solved on) whose Belkin-Sun-Wang eigenpairs are solved directly"),
       GISYM_INT("eigenpairs", eigenpairs, 2, 100000, "eigenpairs computed first (more while fewer than d are non-repeated)"),
       GISYM_INT("max-eigenpairs", max_eigenpairs, 2, 100000, "most eigenpairs computed while looking for d non-repeated ones"),
       GISYM_INT("dims", dims, 1, 200, "d: non-repeated eigenvalues in the restricted signature"),

@@ -33,15 +33,15 @@ struct DetectOptions {
   // Belkin-Sun-Wang eigensolver: preconditioned (LOBPCG from the cotangent eigenvectors,
   // preconditioned by the cotangent Laplacian's Cholesky factor; never factors the BSW matrix,
   // whose ~200-1000 non-zeros a row make its factor large and slow), direct (shift-invert around
-  // a Cholesky factorisation of the BSW matrix itself) or auto: preconditioned when the maps are
-  // refined in the cotangent eigenbasis (refine_laplacian), which LOBPCG then reuses (faster at
-  // every size measured, 30 pairs: 5k vertices 0.21 s against 0.23 direct, 6890 0.32 against 0.37,
-  // 10k 0.35 against 0.87, eigenvalues within 5e-6); else direct while the matrix has at most
-  // belkin_direct_nonzeros non-zeros (measured faster there when LOBPCG must compute its own
-  // cotangent start: 5k, 0.9M non-zeros: 0.6 s direct, 0.9 s preconditioned; 10k, 3.1M: 3.6 s
-  // direct, 2.0 s preconditioned).
+  // a Cholesky factorisation of the BSW matrix itself) or auto: direct on meshes (as solved on)
+  // of at most belkin_direct_vertices vertices, preconditioned above. The direct factor's cost
+  // grows fastest: 30 pairs, LOBPCG reusing the refinement's cotangent eigenvectors, 5k vertices
+  // 0.22 s direct against 0.21, 6890: 0.37 against 0.32, 10k: 0.86 against 0.36, 12.5k: 0.76
+  // against 0.36; LOBPCG computing its own cotangent start, 5k: 0.6 s against 0.9, 10k: 3.6 s
+  // against 2.0. Where both cost alike the direct solve is kept for its accuracy: LOBPCG's
+  // eigenvectors (error estimate 2e-4) lost TOSCA cat2's symmetry, a mesh near the gates.
   BelkinEigensolver belkin_eigensolver = BelkinEigensolver::Auto;
-  long belkin_direct_nonzeros = 2000000;
+  int belkin_direct_vertices = 8000;
   // Eigenpairs computed first (the constant one included); more are computed while fewer than
   // `dims` non-repeated ones are found.
   int eigenpairs = 30;

@@ -21,13 +21,13 @@ struct MemoryEstimate {
 // Estimates the peak resident memory of detecting the symmetries of V (#V x 3, area 1), F
 // (#F x 3) with `eigenpairs` eigenpairs of the Belkin-Sun-Wang Laplacian of kernel width
 // hs * mean edge and cut-off rho * h (`belkin`; its nonzeros are counted exactly on a strided
-// subsample of 256 rows; factored when it has at most `direct_nonzeros` of them, else solved
-// by LOBPCG from cotangent eigenvectors) or of the cotangent one (`belkin` false: 7 nonzeros a
+// subsample of 256 rows; factored, or with `preconditioned` (only with `belkin`) solved by
+// LOBPCG from cotangent eigenvectors) or of the cotangent one (`belkin` false: 7 nonzeros a
 // row), and `basis_pairs` cotangent eigenpairs besides (the refinement's basis; 0: none).
 // Factors' fill follows nested dissection on a surface, nnz(L) ~ 0.25 nnz(K) log2(pi #V / row),
 // fitted on meshes of 5k and 60k vertices (README.md, "Resource limits", gives its accuracy).
 MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool belkin, double hs,
-                               double rho, bool geodesic, long direct_nonzeros, int eigenpairs, int basis_pairs);
+                               double rho, bool geodesic, bool preconditioned, int eigenpairs, int basis_pairs);
 
 // The default of --max-memory: 80% of the physical memory, or of the cgroup's memory limit
 // where that is lower (a container's).
