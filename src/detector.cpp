@@ -174,6 +174,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   if (cotan_refinement) {
     progress("eigensolve: " + std::to_string(cotan_count) + " cotangent eigenpairs (the refinement's basis)");
     cotan = cotan_spectrum(V, F, cotan_count, o.shift);
+    timer.done("refinement basis");
   }
   for (;;) {
     progress("eigensolve: " + std::to_string(count) + " eigenpairs");
