@@ -30,7 +30,7 @@ endif()
 if(CMAKE_VERSION VERSION_GREATER_EQUAL 4.0 AND NOT DEFINED CMAKE_POLICY_VERSION_MINIMUM)
   set(CMAKE_POLICY_VERSION_MINIMUM 3.5)
 endif()
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)  # indexed views, X(rows, Eigen::all)
 find_package(Spectra REQUIRED)
 find_package(OpenMesh REQUIRED)           # no version file is shipped: no version argument
 find_package(CGAL REQUIRED)

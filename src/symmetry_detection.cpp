@@ -209,20 +209,13 @@ struct Scorer {
     return out;
   }
 
-  // The rows of X at the queries, for products with a whole matrix at once (a row times a
-  // matrix is a slow matrix-vector product).
-  Eigen::MatrixXd rows_at_queries(const Eigen::MatrixXd& X) const {
-    Eigen::MatrixXd out(static_cast<Eigen::Index>(queries.size()), X.cols());
-    for (size_t r = 0; r < queries.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = X.row(queries[r]);
-    return out;
-  }
-
   // How the map carries the orientation features, measured on the queries: the correlation of
   // g o T with g G(C, +1) (orientation_transform), -1 for a reflection, +1 for a rotation. The
   // refinement's orientation term only pulls towards its sign: a map the eigenfunctions fix
   // clearly (an egg's half-turn) stays what it is.
   double orientation_measure(const Eigen::MatrixXd& C, const Eigen::VectorXi& map) const {
-    const Eigen::MatrixXd carried = rows_at_queries(orientation->values) * orientation_transform(C, orientation->functions, 1);
+    // One product for all the queries (a row times a matrix is a slow matrix-vector product).
+    const Eigen::MatrixXd carried = orientation->values(queries, Eigen::all) * orientation_transform(C, orientation->functions, 1);
     double cross = 0, moved = 0, predicted = 0;
     for (size_t r = 0; r < queries.size(); ++r) {
       const int q = queries[r];
@@ -241,7 +234,7 @@ struct Scorer {
   // identity; unlike E(S), it does not penalise eigenfunctions that T mixes rather than negates.
   double functional_score(const Eigen::MatrixXd& C, const Eigen::VectorXi& map) const {
     const Eigen::ArrayXd inv = basis_evals.array().inverse();
-    const Eigen::MatrixXd moved = rows_at_queries(basis) * C;
+    const Eigen::MatrixXd moved = basis(queries, Eigen::all) * C;  // one product, as above
     double num = 0, den = 0;
     for (size_t r = 0; r < queries.size(); ++r) {
       const int q = queries[r];
