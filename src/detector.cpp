@@ -147,8 +147,8 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
                                          (o.belkin_eigensolver == BelkinEigensolver::Auto && n > o.belkin_direct_vertices));
   report.memory = estimate_memory(V, F, belkin, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, preconditioned, count,
                                   cotan_count);
-  if (simplified) {  // step 6's interpolated basis and its rows with the orientation features, per full vertex
-    report.memory.transfer = 8.0 * static_cast<double>(V_full.rows()) * (2.0 * std::max(basis_count, 1) + 40.0);
+  if (simplified) {  // step 6
+    report.memory.transfer = transfer_memory(static_cast<double>(V_full.rows()), basis_count);
     report.memory.total += report.memory.transfer;
   }
   if (report.memory.total > static_cast<double>(o.max_memory))

@@ -77,6 +77,10 @@ MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
   return e;
 }
 
+double transfer_memory(double full_vertices, int basis_pairs) {
+  return 8.0 * full_vertices * (2.0 * std::max(basis_pairs, 1) + 40.0);
+}
+
 std::uint64_t default_memory_limit() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
   std::uint64_t limit = pages > 0 && page > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) : 0;

@@ -29,6 +29,11 @@ struct MemoryEstimate {
 MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool belkin, double hs,
                                double rho, bool geodesic, bool preconditioned, int eigenpairs, int basis_pairs);
 
+// The memory of carrying a simplified mesh's maps back to its `full_vertices` input vertices
+// (MemoryEstimate::transfer): per input vertex, the interpolated basis of `basis_pairs`
+// functions and its rows with the orientation features, 8 bytes each, and 40 doubles besides.
+double transfer_memory(double full_vertices, int basis_pairs);
+
 // The default of --max-memory: 80% of the physical memory, or of the cgroup's memory limit
 // where that is lower (a container's).
 std::uint64_t default_memory_limit();
