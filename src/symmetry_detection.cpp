@@ -38,8 +38,16 @@ struct Scorer {
   const std::vector<int>& queries;
   std::vector<int> coarse_positions;  // positions in `queries` of ...
   std::vector<int> coarse;            // ... a subsample of the queries
+  std::vector<int> rest_positions;    // positions in `queries` of the others
   RowMatrix rows;                     // the signature, row-major
-  mutable std::map<SignSequence, std::pair<Eigen::VectorXi, Eigen::VectorXd>> cache;  // over `queries`
+  // The map each sign sequence induces on the queries, found in two parts: on the coarse
+  // queries (all that sign refinement needs), and on the others when a score needs them all.
+  // Sign refinement meets the same sequences again and again, and most end up scored.
+  struct InducedMap {
+    Eigen::VectorXi image;  // image[r] = T(queries[r]), where found
+    bool coarse = false, rest = false;
+  };
+  mutable std::map<SignSequence, InducedMap> induced;
 
   const Eigen::MatrixXd& basis;
   const Eigen::VectorXd& basis_evals;
@@ -49,21 +57,31 @@ struct Scorer {
          const Eigen::MatrixXd& basis_, const Eigen::VectorXd& basis_evals_, const OrientationFeatures* orientation_)
       : s(s_), w(w_), queries(q_), coarse_positions(sample_vertices(static_cast<int>(q_.size()), coarse_count)),
         coarse(subsample(q_, coarse_count)), rows(s_), basis(basis_),
-        basis_evals(basis_evals_), orientation(orientation_) {}
-
-  // The map the signs induce on `on` (its nearest neighbours, exact: all pairs, faster than a
-  // kd-tree in d dimensions and for the far-off queries of wrong sequences) and the squared distances.
-  void induced_map(const SignSequence& signs, const std::vector<int>& on, Eigen::VectorXi& map,
-                   Eigen::VectorXd& d2) const {
-    all_pairs_nearest(signed_queries(s, on, signs), rows, map, d2);
+        basis_evals(basis_evals_), orientation(orientation_) {
+    std::vector<bool> in_coarse(queries.size(), false);
+    for (const int r : coarse_positions) in_coarse[static_cast<size_t>(r)] = true;
+    for (size_t r = 0; r < queries.size(); ++r)
+      if (!in_coarse[r]) rest_positions.push_back(static_cast<int>(r));
   }
-  const std::pair<Eigen::VectorXi, Eigen::VectorXd>& full_map(const SignSequence& signs) const {
-    auto it = cache.find(signs);
-    if (it == cache.end()) {
-      it = cache.emplace(signs, std::pair<Eigen::VectorXi, Eigen::VectorXd>()).first;
-      induced_map(signs, queries, it->second.first, it->second.second);
-    }
-    return it->second;
+
+  // The map the signs induce on the coarse queries (all: false) or on every query (true), as
+  // images of the queries (positions in `queries`; only the coarse ones' are set when all is
+  // false). Nearest neighbours exact: all pairs, faster than a kd-tree in d dimensions and for
+  // the far-off queries of wrong sequences.
+  const Eigen::VectorXi& induced_map(const SignSequence& signs, bool all) const {
+    InducedMap& m = induced[signs];
+    if (m.image.size() == 0) m.image.setZero(static_cast<Eigen::Index>(queries.size()));
+    const auto find = [&](const std::vector<int>& positions) {
+      std::vector<int> on;
+      for (const int r : positions) on.push_back(queries[static_cast<size_t>(r)]);
+      Eigen::VectorXi nearest;
+      Eigen::VectorXd d2;
+      all_pairs_nearest(signed_queries(s, on, signs), rows, nearest, d2);
+      m.image(positions) = nearest;
+    };
+    if (!m.coarse) find(coarse_positions), m.coarse = true;
+    if (all && !m.rest) find(rest_positions), m.rest = true;
+    return m.image;
   }
 
   // Per coordinate c, <s_c, s_c o T> / <s_c, s_c> over `on`: +1 if T keeps eigenfunction c,
@@ -79,7 +97,7 @@ struct Scorer {
   }
 
   Candidate evaluate(const SignSequence& signs, const std::string& source) const {
-    return evaluate_map(signs, source, full_map(signs).first);
+    return evaluate_map(signs, source, induced_map(signs, true));
   }
 
   // The scores of the map `map` (the images of the queries) read as the sequence `signs`.
@@ -249,10 +267,8 @@ struct Scorer {
   // signs are a fixed point: an exact symmetry's sequence is one, and a sequence that is right on
   // the robust low coordinates pulls the others into place.
   SignSequence refine(SignSequence signs, int iterations) const {
-    Eigen::VectorXi map;
-    Eigen::VectorXd d2;
     for (int it = 0; it < iterations; ++it) {
-      induced_map(signs, coarse, map, d2);
+      const Eigen::VectorXi map = induced_map(signs, false)(coarse_positions);
       const Eigen::VectorXd corr = correlations(map, coarse);
       SignSequence next(signs.size());
       for (size_t i = 0; i < signs.size(); ++i) next[i] = corr[static_cast<Eigen::Index>(i)] < 0 ? -1 : 1;
