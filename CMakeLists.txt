@@ -33,6 +33,10 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)  # indexed views, X(rows, Eigen::all)
 find_package(Spectra REQUIRED)
 find_package(OpenMesh REQUIRED)           # no version file is shipped: no version argument
+# CGAL 5.5 finds Boost with CMake's FindBoost module, which CMake 3.30 removed in favour of
+# Boost's own config file (policy CMP0167; CGAL's config resets policies, hence the default);
+# Debian 12's Boost ships one.
+set(CMAKE_POLICY_DEFAULT_CMP0167 NEW)
 find_package(CGAL REQUIRED)
 include(CGAL_Eigen3_support)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
