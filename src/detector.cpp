@@ -202,15 +202,9 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   // functional maps, applies to every vertex.
   progress("detection: d = " + std::to_string(s.cols()));
   const std::vector<int> points = sample_vertices(n, o.search_points);
-  const int m = static_cast<int>(points.size());
-  auto rows_at = [&](const Eigen::MatrixXd& X) {
-    Eigen::MatrixXd out(m, X.cols());
-    for (int r = 0; r < m; ++r) out.row(r) = X.row(points[static_cast<size_t>(r)]);
-    return out;
-  };
-  Eigen::VectorXd point_areas(m);
-  for (int r = 0; r < m; ++r) point_areas[r] = A[points[static_cast<size_t>(r)]];
-  const std::vector<int> queries = sample_vertices(m, o.samples);  // positions in `points`
+  auto rows_at = [&](const Eigen::MatrixXd& X) { return Eigen::MatrixXd(X(points, Eigen::all)); };
+  const Eigen::VectorXd point_areas = A(points);
+  const std::vector<int> queries = sample_vertices(static_cast<int>(points.size()), o.samples);  // positions in `points`
   // The refinement basis: the first refine_basis eigenpairs (the signature's, or the cotangent
   // ones), the null ones (constant per part) left out: every map keeps them.
   report.null_eigenvalues = null_eigenvalues(report.eigenvalues);

@@ -27,15 +27,9 @@ Eigen::MatrixXd nearest_orthogonal(const Eigen::MatrixXd& M) {
 // C = Phi_k^T A (Phi_k o T) over `on` (weights rescaled to the whole area), made orthogonal.
 Eigen::MatrixXd functional_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const std::vector<int>& on,
                                const Eigen::VectorXi& image, int k) {
-  Eigen::MatrixXd P(static_cast<Eigen::Index>(on.size()), k), Q(static_cast<Eigen::Index>(on.size()), k);
-  double total = 0;
-  for (const int v : on) total += A[v];
-  for (size_t r = 0; r < on.size(); ++r) {
-    const Eigen::Index i = static_cast<Eigen::Index>(r);
-    P.row(i) = (A[on[r]] / total) * basis.row(on[r]).head(k);
-    Q.row(i) = basis.row(image[i]).head(k);
-  }
-  return nearest_orthogonal(P.transpose() * Q);
+  const Eigen::VectorXd weights = A(on) / A(on).sum();
+  const auto head = Eigen::seqN(0, k);
+  return nearest_orthogonal(basis(on, head).transpose() * weights.asDiagonal() * basis(image, head));
 }
 
 // Rows of the first k basis functions at `vertices`, times C when given; then, when the

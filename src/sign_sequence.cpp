@@ -16,8 +16,7 @@ RowMatrix apply_signs(const Eigen::MatrixXd& signature, const SignSequence& sign
 }
 
 RowMatrix signed_queries(const Eigen::MatrixXd& signature, const std::vector<int>& queries, const SignSequence& signs) {
-  RowMatrix q(static_cast<Eigen::Index>(queries.size()), signature.cols());
-  for (size_t r = 0; r < queries.size(); ++r) q.row(static_cast<Eigen::Index>(r)) = signature.row(queries[r]);
+  RowMatrix q = signature(queries, Eigen::all);
   for (size_t c = 0; c < signs.size(); ++c)
     if (signs[c] < 0) q.col(static_cast<Eigen::Index>(c)) *= -1.0;
   return q;

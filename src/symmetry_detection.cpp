@@ -147,13 +147,8 @@ struct Scorer {
   double retention(const Eigen::VectorXi& map) const {
     const Eigen::Index K = basis.cols();
     if (K == 0) return 0;
-    Eigen::MatrixXd P(static_cast<Eigen::Index>(queries.size()), K), Q(static_cast<Eigen::Index>(queries.size()), K);
-    for (size_t r = 0; r < queries.size(); ++r) {
-      const double sw = std::sqrt(w[queries[r]]);
-      P.row(static_cast<Eigen::Index>(r)) = sw * basis.row(queries[r]);
-      Q.row(static_cast<Eigen::Index>(r)) = sw * basis.row(map[static_cast<Eigen::Index>(r)]);
-    }
-    const Eigen::MatrixXd C = P.transpose() * Q;
+    const Eigen::VectorXd weights = w(queries);
+    const Eigen::MatrixXd C = basis(queries, Eigen::all).transpose() * weights.asDiagonal() * basis(map, Eigen::all);
     double sum = 0;
     for (Eigen::Index k = 0; k < K; ++k) {
       double own = 0, all = 0;
