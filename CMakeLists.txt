@@ -64,6 +64,7 @@ add_library(gisym SHARED
   src/map_refinement.cpp
   src/mesh_transfer.cpp
   src/geodesic_distortion.cpp
+  src/fixed_region.cpp
   src/detector.cpp
   src/options.cpp
   src/report.cpp

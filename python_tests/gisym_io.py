@@ -158,9 +158,13 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
                 "kept symmetry above max-distortion: %s" % measured
         penalty = rep["options"]["fixed-share-penalty"]
         ranked = [rep["candidates"][s["candidate"]] for s in syms]  # the query shares it was ranked by
-        ranking = [c["retention"] - penalty * c["fixed_share"] for c in ranked]
+        # ... by the fixed region, measured when there are several, else by the fixed share
+        measured_region = [c["fixed_region"] >= 0 for c in ranked]
+        assert all(measured_region) == (len(ranked) > 1) and len(set(measured_region)) == 1, measured_region
+        ranking = [c["retention"] - penalty * (c["fixed_region"] if c["fixed_region"] >= 0 else c["fixed_share"])
+                   for c in ranked]
         assert ranking == sorted(ranking, reverse=True), \
-            "symmetries not ranked by retention - fixed-share-penalty * fixed_share: %s" % ranking
+            "symmetries not ranked by retention - fixed-share-penalty * fixed region: %s" % ranking
         gap = rep["options"]["max-retention-gap"]
         best = max(s["retention"] for s in syms)
         assert all(s["retention"] >= best - gap - 1e-12 for s in syms), \

@@ -10,6 +10,7 @@
 
 #include "gisym/correspondence.h"
 #include "gisym/error.h"
+#include "gisym/fixed_region.h"
 #include "gisym/geodesic_distortion.h"
 #include "gisym/laplacian.h"
 #include "gisym/mesh_transfer.h"
@@ -244,9 +245,20 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   // too, which begins with the same functions.
   const OrientationFeatures orientation = orientation_features(V, F, basis, o.detection.orientation_functions);
   const OrientationFeatures orientation_at_points{rows_at(orientation.values), orientation.functions};
+  // The fixed regions of the picked symmetries (when there are several to order), within two
+  // query spacings (the mesh has area 1): a ball of that radius holds about a dozen queries.
+  std::unique_ptr<FixedRegion> fixed_region;
+  const QueryMapFixedRegion query_map_fixed_region = [&](const Eigen::VectorXi& image) {
+    std::vector<int> samples;
+    for (const int r : queries) samples.push_back(points[static_cast<size_t>(r)]);
+    if (!fixed_region)
+      fixed_region = std::make_unique<FixedRegion>(geodesic.graph(), samples, A(samples),
+                                                   2.0 / std::sqrt(static_cast<double>(samples.size())));
+    return (*fixed_region)(image.unaryExpr([&](int p) { return points[static_cast<size_t>(p)]; }));
+  };
   report.detection = detect_symmetries(rows_at(s), point_areas, queries, o.detection, rows_at(basis),
                                        basis_values.segment(null, basis_size), query_map_distortion,
-                                       &orientation_at_points);
+                                       &orientation_at_points, query_map_fixed_region);
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.

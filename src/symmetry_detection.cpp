@@ -320,7 +320,8 @@ std::vector<int> sample_vertices(int n, int count) {
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
                                   const std::vector<int>& queries, const DetectionOptions& options,
                                   const Eigen::MatrixXd& eigenbasis, const Eigen::VectorXd& eigenvalues,
-                                  const QueryMapDistortion& distortion, const OrientationFeatures* orientation) {
+                                  const QueryMapDistortion& distortion, const OrientationFeatures* orientation,
+                                  const QueryMapFixedRegion& fixed_region) {
   DetectionResult result;
   const int d = static_cast<int>(signature.cols());
   if (orientation && orientation->functions < 2) orientation = nullptr;
@@ -503,9 +504,14 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   // candidates are refined, composed and picked stays with retention alone (re-ranking those
   // too lost TOSCA cat2's and michael0's symmetries under Belkin-Sun-Wang).
   if (refining) {
+    if (fixed_region && result.symmetries.size() > 1)
+      for (const int k : result.symmetries) {
+        Candidate& c = result.candidates[static_cast<size_t>(k)];
+        c.fixed_region = fixed_region(c.query_map);
+      }
     const auto ranking = [&](int k) {
       const Candidate& c = result.candidates[static_cast<size_t>(k)];
-      return c.retention - options.fixed_share_penalty * c.fixed;
+      return c.retention - options.fixed_share_penalty * (c.fixed_region >= 0 ? c.fixed_region : c.fixed);
     };
     std::stable_sort(result.symmetries.begin(), result.symmetries.end(),
                      [&](int a, int b) { return ranking(a) > ranking(b); });

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "gisym/correspondence.h"
+#include "gisym/edge_graph.h"
+#include "gisym/fixed_region.h"
 #include "gisym/laplace_spectrum.h"
 #include "gisym/laplacian.h"
 #include "gisym/map_refinement.h"
@@ -332,6 +334,35 @@ void test_simplify_and_transfer() {
             std::to_string(farthest / edge) + " coarse edges");
 }
 
+// FixedRegion on the icosphere (its coordinate planes are mirror planes, vertex to vertex): the
+// identity leaves everything in place, the mirror z -> -z no region (it keeps only a band along
+// its plane near itself), and the mirror on x > 0 with the identity elsewhere about the half x < 0.
+void test_fixed_region() {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  icosphere(4, V, F);  // 2562 vertices
+  const Eigen::Index n = V.rows();
+  gisym::RowMatrix mirrored = V;
+  mirrored.col(2) *= -1.0;
+  Eigen::VectorXi mirror;
+  Eigen::VectorXd d2;
+  gisym::NearestNeighbors(gisym::RowMatrix(V)).nearest(mirrored, mirror, d2);
+  Eigen::VectorXi mixture = Eigen::VectorXi::LinSpaced(n, 0, static_cast<int>(n) - 1), identity = mixture;
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (V(v, 0) > 0) mixture[v] = mirror[v];
+  std::vector<int> samples;  // every other vertex: the plane's vertices are samples, not all
+  for (int v = 0; v < n; v += 2) samples.push_back(v);
+  const Eigen::VectorXd weights = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(samples.size()));
+  const gisym::EdgeGraph graph(V, F);
+  // Two sample spacings, as the detector uses: the sphere's area is 4 pi.
+  const gisym::FixedRegion region(graph, samples, weights, 2.0 * std::sqrt(4 * M_PI / static_cast<double>(samples.size())));
+  const auto at_samples = [&](const Eigen::VectorXi& map) { return Eigen::VectorXi(map(samples)); };
+  const double all = region(at_samples(identity)), none = region(at_samples(mirror)), half = region(at_samples(mixture));
+  check(d2.maxCoeff() < 1e-20 && all == 1.0 && none == 0.0 && half > 0.3 && half < 0.5,
+        "fixed region: identity " + std::to_string(all) + " (1), mirror " + std::to_string(none) +
+            " (0), mirror on a half " + std::to_string(half) + " (0.3-0.5)");
+}
+
 int main() {
   test_non_repeated();
   test_signature();
@@ -353,6 +384,7 @@ int main() {
   test_correspondence_search();
   test_orientation_features();
   test_simplify_and_transfer();
+  test_fixed_region();
   std::printf("%d passed, %d failed\n", checks - failures, failures);
   return failures == 0 ? 0 : 1;
 }

@@ -40,12 +40,15 @@ struct DetectionOptions {
   // symmetry, not a global one: an isometry other than the identity fixes no open region.
   double max_fixed_share = 0.15;
   // Refined symmetries, once picked, are reported in the order of their retention minus this
-  // times the share of the queries they fix (which maps are refined and picked stays with
-  // retention alone): of two maps that commute with the Laplacian about as well, the one that
-  // leaves a region in place (an arm, a leg: a mixture with the identity) is a worse version of
-  // the symmetry. Chosen on 138 meshes of ../shared/data (both Laplacians): 1.5 to 4 ranked the
-  // same shares first; 0 (retention alone) put such mixtures first on FAUST's pose 8 and SCAPE.
-  double fixed_share_penalty = 1.5;
+  // times the share of the queries in a region they leave in place (Candidate::fixed_region;
+  // which maps are refined and picked stays with retention alone): of two maps that commute
+  // with the Laplacian about as well, the one that leaves an arm or a leg in place (a mixture
+  // with the identity) is a worse version of the symmetry. On the 147 outputs of the accuracy
+  // benchmark (234 meshes, both Laplacians) with several symmetries: 0 (retention alone) put
+  // such mixtures first on FAUST and SCAPE; 1.5 on FAUST-6890's tr_reg_0xx; 2 ranked the
+  // left-right map first wherever 1.5 to 10 did but for FAUST-5k under cotan (2.5 to 4 gain
+  // one there and lose one of TOSCA-5k under Belkin-Sun-Wang).
+  double fixed_share_penalty = 2;
   // Rank candidates by the normalised score (true) or, as the paper does, by the raw E(S).
   bool rank_by_score = true;
   // At most this many symmetries are reported.
@@ -95,6 +98,8 @@ struct Candidate {
   double coordinate_score = 1;  // median over the negated coordinates i of
                                 // sum_q w_q (s_i(q) + s_i(T q))^2 / sum_q w_q 4 s_i(q)^2
   double fixed = 0;         // share of the query vertices the map fixes (area-weighted)
+  double fixed_region = -1; // reported refined symmetries, when several: the share of the queries
+                            // in a region the map leaves in place (FixedRegion); -1: not measured
   double retention = 0;     // mean over the eigenbasis of the share of phi_k o T in phi_k's own
                             // eigenspace: 1 for an isometry (it commutes with the Laplacian)
   double distortion = -1;   // refined maps: geodesic distortion (see max_distortion); -1: not measured
@@ -118,6 +123,8 @@ struct DetectionResult {
 // The geodesic distortion of a map given on the queries (image[r] = T(queries[r])); see
 // GeodesicDistortion, whose sample vertices must then be queries.
 using QueryMapDistortion = std::function<double(const Eigen::VectorXi& image)>;
+// The share of the queries in a region that a map given on them leaves in place; see FixedRegion.
+using QueryMapFixedRegion = std::function<double(const Eigen::VectorXi& image)>;
 
 // Runs sections 4.1 and 4.2 (negative eigenfunctions, coupling, groups), makes candidates from
 // the groups, their compositions, low-dimensional seeds and (optionally) the exhaustive search,
@@ -133,11 +140,14 @@ using QueryMapDistortion = std::function<double(const Eigen::VectorXi& image)>;
 // picked from them reported in the order of DetectionOptions::fixed_share_penalty.
 // orientation: the orientation features at the rows of the eigenbasis; with them refined maps
 // are pulled towards reflections (see DetectionOptions::orientation_functions).
+// fixed_region: measures the picked refined symmetries when there are several, for their order
+// (empty: the share of queries they fix stands in for it).
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
                                   const std::vector<int>& queries, const DetectionOptions& options,
                                   const Eigen::MatrixXd& eigenbasis = {}, const Eigen::VectorXd& eigenvalues = {},
                                   const QueryMapDistortion& distortion = {},
-                                  const OrientationFeatures* orientation = nullptr);
+                                  const OrientationFeatures* orientation = nullptr,
+                                  const QueryMapFixedRegion& fixed_region = {});
 
 // A deterministic subsample of at most `count` of the vertices 0..n-1 (evenly strided).
 std::vector<int> sample_vertices(int n, int count);

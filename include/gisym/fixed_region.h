@@ -1,0 +1,30 @@
+// Stage 7b: how much of a shape a map leaves in place as a region, from the mesh's edge graph.
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+#include "gisym/edge_graph.h"
+
+namespace gisym {
+
+// The share of the sample vertices (area-weighted) in a region that a map T leaves in place:
+// sample v counts when every sample within `radius` of v (edge-path distance), v included, has
+// its image within `radius` of itself. An isometry other than the identity fixes no region: a
+// reflection moves the points at distance x from its plane by 2x, so the samples it keeps near
+// themselves form a band that holds no ball of the radius; a mixture of a symmetry with the
+// identity on an arm holds the arm. Unlike the share of exactly fixed samples, it does not count
+// the samples on (or, on a subsample, next to) the plane of a correct reflection.
+class FixedRegion {
+ public:
+  // graph: the mesh's edges; samples: vertex indices; weights: their areas; radius: in the mesh's units.
+  FixedRegion(const EdgeGraph& graph, const std::vector<int>& samples, const Eigen::VectorXd& weights, double radius);
+  // image[r] = T(samples[r]), a vertex index.
+  double operator()(const Eigen::VectorXi& image) const;
+
+ private:
+  std::vector<std::vector<int>> near_vertices_;  // per sample, the vertices within radius, sorted
+  std::vector<std::vector<int>> near_samples_;   // ... and the samples among them (positions)
+  Eigen::VectorXd weights_;
+};
+
+}  // namespace gisym

@@ -1,0 +1,38 @@
+#include "gisym/fixed_region.h"
+
+#include <algorithm>
+
+namespace gisym {
+
+FixedRegion::FixedRegion(const EdgeGraph& graph, const std::vector<int>& samples, const Eigen::VectorXd& weights,
+                         double radius)
+    : near_vertices_(samples.size()), near_samples_(samples.size()), weights_(weights) {
+  int vertices = 0;
+  for (const int v : samples) vertices = std::max(vertices, v + 1);
+  std::vector<int> position(static_cast<size_t>(vertices), -1);
+  for (size_t r = 0; r < samples.size(); ++r) position[static_cast<size_t>(samples[r])] = static_cast<int>(r);
+  std::vector<std::pair<int, double>> reached;
+  for (size_t r = 0; r < samples.size(); ++r) {
+    graph.within(samples[r], radius, reached);
+    for (const auto& [v, d] : reached) {
+      near_vertices_[r].push_back(v);
+      if (v < vertices && position[static_cast<size_t>(v)] >= 0) near_samples_[r].push_back(position[static_cast<size_t>(v)]);
+    }
+    std::sort(near_vertices_[r].begin(), near_vertices_[r].end());
+  }
+}
+
+double FixedRegion::operator()(const Eigen::VectorXi& image) const {
+  const auto in_place = [&](int r) {
+    const std::vector<int>& near = near_vertices_[static_cast<size_t>(r)];
+    return std::binary_search(near.begin(), near.end(), image[r]);
+  };
+  double region = 0;
+  for (size_t r = 0; r < near_samples_.size(); ++r) {
+    const std::vector<int>& ball = near_samples_[r];  // the sample itself included
+    if (std::all_of(ball.begin(), ball.end(), in_place)) region += weights_[static_cast<Eigen::Index>(r)];
+  }
+  return weights_.sum() > 0 ? region / weights_.sum() : 0.0;
+}
+
+}  // namespace gisym
