@@ -45,9 +45,9 @@ struct DetectionOptions {
   // with the Laplacian about as well, the one that leaves an arm or a leg in place (a mixture
   // with the identity) is a worse version of the symmetry. On the 147 outputs of the accuracy
   // benchmark (234 meshes, both Laplacians) with several symmetries: 0 (retention alone) put
-  // such mixtures first on FAUST and SCAPE; 1.5 on FAUST-6890's tr_reg_0xx; 2 ranked the
-  // left-right map first wherever 1.5 to 10 did but for FAUST-5k under cotan (2.5 to 4 gain
-  // one there and lose one of TOSCA-5k under Belkin-Sun-Wang).
+  // such mixtures first on FAUST and SCAPE, 1.5 on FAUST-6890's tr_reg_048 (a near tie); 2.5 to
+  // 4 would put FAUST-5k's tr_reg_048 (cotan) right and TOSCA-5k's michael8 (Belkin-Sun-Wang)
+  // wrong, 6 and more lose SCAPE pairs (benchmarks/accuracy.md, history).
   double fixed_share_penalty = 2;
   // Rank candidates by the normalised score (true) or, as the paper does, by the raw E(S).
   bool rank_by_score = true;
