@@ -222,13 +222,19 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   const Eigen::MatrixXd final_basis =
       final_size > basis_size ? Eigen::MatrixXd(basis_vectors.middleCols(null, final_size)) : Eigen::MatrixXd();
   if (cotan_refinement) cotan.vectors.resize(0, 0);  // copied into the two bases
-  // The geodesic distortion gates the refined maps, which are known on the queries
-  // only: its sample vertices are queries. One instance, so its distance fields serve the
-  // reported maps too.
+  // The refined maps are known on the queries only, as positions in `points`: the mesh
+  // vertices of the queries, and of a map's images.
+  std::vector<int> query_vertices;
+  for (const int r : queries) query_vertices.push_back(points[static_cast<size_t>(r)]);
+  auto image_vertices = [&](const Eigen::VectorXi& image) {
+    return Eigen::VectorXi(image.unaryExpr([&](int p) { return points[static_cast<size_t>(p)]; }));
+  };
+  // The geodesic distortion gates the refined maps: its sample vertices are queries. One
+  // instance, so its distance fields serve the reported maps too.
   auto among_queries = [&](int count) {
     std::vector<int> picked;
     for (const int r : sample_vertices(static_cast<int>(queries.size()), count))
-      picked.push_back(points[static_cast<size_t>(queries[static_cast<size_t>(r)])]);
+      picked.push_back(query_vertices[static_cast<size_t>(r)]);
     return picked;
   };
   GeodesicDistortion geodesic(V, F, among_queries(o.distortion_sources), among_queries(o.distortion_targets));
@@ -236,8 +242,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   if (o.distortion_sources > 0)
     query_map_distortion = [&](const Eigen::VectorXi& image) {
       Eigen::VectorXi map = Eigen::VectorXi::LinSpaced(n, 0, n - 1);
-      for (size_t r = 0; r < queries.size(); ++r)
-        map[points[static_cast<size_t>(queries[r])]] = points[static_cast<size_t>(image[static_cast<Eigen::Index>(r)])];
+      map(query_vertices) = image_vertices(image);
       return geodesic(map);
     };
   // Orientation features of the refinement basis (on the whole mesh: they need its triangles;
@@ -249,12 +254,10 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   // query spacings (the mesh has area 1): a ball of that radius holds about a dozen queries.
   std::unique_ptr<FixedRegion> fixed_region;
   const QueryMapFixedRegion query_map_fixed_region = [&](const Eigen::VectorXi& image) {
-    std::vector<int> samples;
-    for (const int r : queries) samples.push_back(points[static_cast<size_t>(r)]);
     if (!fixed_region)
-      fixed_region = std::make_unique<FixedRegion>(geodesic.graph(), samples, A(samples),
-                                                   2.0 / std::sqrt(static_cast<double>(samples.size())));
-    return (*fixed_region)(image.unaryExpr([&](int p) { return points[static_cast<size_t>(p)]; }));
+      fixed_region = std::make_unique<FixedRegion>(geodesic.graph(), query_vertices, A(query_vertices),
+                                                   2.0 / std::sqrt(static_cast<double>(query_vertices.size())));
+    return (*fixed_region)(image_vertices(image));
   };
   report.detection = detect_symmetries(rows_at(s), point_areas, queries, o.detection, rows_at(basis),
                                        basis_values.segment(null, basis_size), query_map_distortion,
