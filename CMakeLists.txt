@@ -58,6 +58,7 @@ add_library(gisym SHARED
   src/nearest_neighbors.cpp
   src/sign_sequence.cpp
   src/negative_eigenfunctions.cpp
+  src/pair_rotation.cpp
   src/symmetry_detection.cpp
   src/correspondence.cpp
   src/orientation_features.cpp

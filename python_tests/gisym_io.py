@@ -44,7 +44,7 @@ def run_gisym(args, cwd=None, timeout=600, binary=None):
 
 
 REPORT_MESH_KEYS = ("path", "vertices", "faces", "area", "components")
-REPORT_TOP_KEYS = ("status", "mesh", "options", "eigenvalues", "repeated", "eigenfunctions",
+REPORT_TOP_KEYS = ("status", "mesh", "options", "eigenvalues", "repeated", "pair_rotations", "eigenfunctions",
                    "groups", "candidates", "symmetries", "timings")
 EIGENFUNCTION_KEYS = ("index", "eigenvalue", "E", "E_normalized", "negative")
 CANDIDATE_KEYS = ("sign_sequence", "score", "energy", "source", "kept")
@@ -114,6 +114,16 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
         "eigenvalues not ascending"
     assert isinstance(rep["repeated"], list)
     assert all(isinstance(i, int) for i in rep["repeated"])
+    # Each rotated pair: consecutive coordinates of close eigenvalues, neither negative before
+    # the rotation, the first one negative after it.
+    for p in rep["pair_rotations"]:
+        a, b = p["coordinates"]
+        assert b == a + 1 and 0 <= a and b < len(rep["signature"]), p
+        la, lb = (ev[rep["signature"][c]] for c in (a, b))
+        assert (lb - la) / lb < out.option("pair-gap"), (p, la, lb)
+        assert 0 < p["angle_degrees"] < 180, p
+        assert p["E_normalized"] <= out.option("negative-threshold") < p["E_unrotated"], p
+        assert p["E_normalized"] <= out.option("pair-gain") * p["E_unrotated"], p
     assert isinstance(rep["eigenfunctions"], list) and rep["eigenfunctions"]
     for ef in rep["eigenfunctions"]:
         for k in EIGENFUNCTION_KEYS:

@@ -161,6 +161,29 @@ def test_mixtures_become_the_mirror(gisym_bin, data_dir, tmp_path, mesh_id, min_
     assert r["within05"] >= min_within, "symmetry-0: %.1f%% of pairs within 0.05" % (100 * r["within05"])
 
 
+@pytest.mark.parametrize("mesh_id", ["tosca_bcicp_5k_iso/cat5.off", "tosca_bcicp_5k_iso/michael18.off"])
+def test_pair_rotation_unmixes_eigenfunctions(gisym_bin, data_dir, tmp_path, mesh_id):
+    """TOSCA-5k cat5 and michael18 under Belkin-Sun-Wang: two eigenfunctions of close eigenvalues
+    mix (cat5: coordinates 4 and 5, 7% apart; michael18: 0 and 1, 25% apart), neither passes the
+    E_i test, and without pair rotations (--pair-gap 0) no symmetry is reported. With them the
+    pair is rotated and the left-right symmetry comes first: measured 93.7% and 77.3% of the
+    pairs within 0.05 * sqrt(area); required: median error within 0.10 and at least 70%."""
+    mesh = data_dir / mesh_id
+    sym = data_dir / mesh_id.replace(".off", ".sym.txt")
+    if not mesh.is_file() or not sym.is_file():
+        pytest.skip("%s or its ground truth not found" % mesh)
+    rotated = evaluate_mesh(mesh, sym, tmp_path / "rotated", timeout=300, binary=gisym_bin)
+    plain = evaluate_mesh(mesh, sym, tmp_path / "plain", extra=("--pair-gap", "0"), timeout=300, binary=gisym_bin)
+    assert rotated["ok"] and plain["ok"], (rotated["error"], plain["error"])
+    reports = [json.loads((tmp_path / d / "report.json").read_text()) for d in ("rotated", "plain")]
+    assert reports[1]["pair_rotations"] == [] and plain["n_symmetries"] == 0, "found without pair rotations"
+    assert len(reports[0]["pair_rotations"]) >= 1
+    print("%s: rotations %s; symmetry-0 median %.3f, within 0.05: %.1f%%"
+          % (mesh_id, reports[0]["pair_rotations"], rotated["median0"], 100 * rotated["within05"]))
+    assert rotated["median0"] <= RANKED_FIRST_MEDIAN, "symmetry-0 median error %.3f" % rotated["median0"]
+    assert rotated["within05"] >= 0.70, "symmetry-0: %.1f%% of pairs within 0.05" % (100 * rotated["within05"])
+
+
 @pytest.mark.parametrize("mesh_id", ["faust_bcicp_5k/tr_reg_000.off", "faust_6890/tr_reg_010.ply"])
 def test_final_basis_sharpens_the_map(gisym_bin, data_dir, tmp_path, mesh_id):
     """The final refinement (--final-basis 100: the reported maps refined from the 60

@@ -194,7 +194,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   timer.done("eigensolve");
 
   // 4. Restricted GPS.
-  const Eigen::MatrixXd s = restricted_signature(report.eigenvalues, evecs, report.signature);
+  Eigen::MatrixXd s = restricted_signature(report.eigenvalues, evecs, report.signature);
   timer.done("signature");
 
   // 5. Detection, on an evenly strided subsample of the vertices (all of them up to
@@ -206,6 +206,11 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   auto rows_at = [&](const Eigen::MatrixXd& X) { return Eigen::MatrixXd(X(points, Eigen::all)); };
   const Eigen::VectorXd point_areas = A(points);
   const std::vector<int> queries = sample_vertices(static_cast<int>(points.size()), o.samples);  // positions in `points`
+  // 4b. Pairs of coordinates whose eigenfunctions mix, rotated (tested among the queries).
+  report.pair_rotations = mixed_pair_rotations(rows_at(s), report.eigenvalues(report.signature), point_areas, queries,
+                                               o.detection.negative_threshold, o.pair_rotation);
+  rotate_pairs(s, report.pair_rotations);
+  timer.done("pair rotation");
   // The refinement basis: the first refine_basis eigenpairs (the signature's, or the cotangent
   // ones), the null ones (constant per part) left out: every map keeps them.
   report.null_eigenvalues = null_eigenvalues(report.eigenvalues);

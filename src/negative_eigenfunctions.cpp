@@ -30,6 +30,11 @@ double flip_cost(const Eigen::MatrixXd& s, const Eigen::VectorXd& w, const std::
 
 }  // namespace
 
+double normalized_eigenfunction_energy(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
+                                       const std::vector<int>& queries, int i) {
+  return flip_energy(signature, w, queries, {i}, i) / flip_cost(signature, w, queries, i);
+}
+
 std::vector<EigenfunctionTest> negative_eigenfunctions(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
                                                        const std::vector<int>& queries, double threshold) {
   std::vector<EigenfunctionTest> tests;

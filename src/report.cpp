@@ -168,6 +168,11 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     << ", \"max_error_estimate\": " << num(r.spectrum.max_error_estimate) << "},\n";
   j << "  \"repeated\": " << ints(r.repeated) << ",\n";
   j << "  \"signature\": " << ints(r.signature) << ",\n";
+  j << "  \"pair_rotations\": " << array(r.pair_rotations, [&](const PairRotation& p) {
+    return "{\"coordinates\": [" + std::to_string(p.coordinate) + ", " + std::to_string(p.coordinate + 1) +
+           "], \"angle_degrees\": " + num(p.angle * 180 / M_PI) + ", \"E_normalized\": " + num(p.energy) +
+           ", \"E_unrotated\": " + num(p.unrotated) + "}";
+  }) << ",\n";
   j << "  \"eigenfunctions\": " << array(r.detection.eigenfunctions, [&](const EigenfunctionTest& t) {
     const int index = r.signature[static_cast<size_t>(t.coordinate)];
     return "{\"coordinate\": " + std::to_string(t.coordinate) + ", \"index\": " + std::to_string(index) +

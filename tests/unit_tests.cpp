@@ -19,6 +19,7 @@
 #include "gisym/nearest_neighbors.h"
 #include "gisym/negative_eigenfunctions.h"
 #include "gisym/orientation_features.h"
+#include "gisym/pair_rotation.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/sign_sequence.h"
 #include "gisym/simplify_mesh.h"
@@ -177,20 +178,28 @@ void test_signature() {
         "restricted_signature divides phi_k by sqrt(lambda_k)");
 }
 
-// A hand-made embedding: points (x, y) on a grid symmetric under x -> -x, with a third coordinate
-// that is even in x. Coordinate 0 (x) is negative for the mirror, 1 and 2 are not.
-void test_negative_eigenfunctions() {
+// A hand-made embedding: points (x, y) on a grid of (2 half + 1) x count points symmetric under
+// x -> -x, with a third coordinate that is even in x. Coordinate 0 (x) is negative for the
+// mirror, 1 and 2 are not. Equal weights; `all` receives every row.
+Eigen::MatrixXd mirror_embedding(int half, int count, double dx, double dy, Eigen::VectorXd& w, std::vector<int>& all) {
   std::vector<Eigen::RowVector3d> rows;
-  for (int i = -5; i <= 5; ++i)
-    for (int j = 0; j < 7; ++j) {
-      const double x = i * 0.3, y = 0.2 + j * 0.25 + 0.01 * i * i;
+  for (int i = -half; i <= half; ++i)
+    for (int j = 0; j < count; ++j) {
+      const double x = i * dx, y = 0.2 + j * dy + 0.01 * i * i;
       rows.push_back({x, y, 0.5 * x * x + 0.3 * y * y * y});
     }
   Eigen::MatrixXd s(static_cast<Eigen::Index>(rows.size()), 3);
   for (size_t k = 0; k < rows.size(); ++k) s.row(static_cast<Eigen::Index>(k)) = rows[k];
-  const Eigen::VectorXd w = Eigen::VectorXd::Constant(s.rows(), 1.0 / static_cast<double>(s.rows()));
-  std::vector<int> all;
+  w = Eigen::VectorXd::Constant(s.rows(), 1.0 / static_cast<double>(s.rows()));
+  all.clear();
   for (int k = 0; k < s.rows(); ++k) all.push_back(k);
+  return s;
+}
+
+void test_negative_eigenfunctions() {
+  Eigen::VectorXd w;
+  std::vector<int> all;
+  const Eigen::MatrixXd s = mirror_embedding(5, 7, 0.3, 0.25, w, all);
   const auto tests = gisym::negative_eigenfunctions(s, w, all, 0.1);
   check(tests[0].negative && tests[0].normalized < 1e-12,
         "E_0 of the mirror coordinate is 0 (" + std::to_string(tests[0].normalized) + ")");
@@ -206,6 +215,35 @@ void test_negative_eigenfunctions() {
   check(exact && gisym::involution_share(map) == 1.0, "the mirror's correspondence is the exact reflection");
 }
 
+// The same kind of embedding with its mirror coordinate x mixed into y by a rotation of 40
+// degrees, as two eigenfunctions of close eigenvalues mix: neither mixed coordinate is negative,
+// and mixed_pair_rotations() finds the rotation that unmixes them (to within its angle step).
+void test_pair_rotation() {
+  Eigen::VectorXd w;
+  std::vector<int> all;
+  const Eigen::MatrixXd s = mirror_embedding(10, 15, 0.15, 0.12, w, all);
+  const Eigen::VectorXd eigenvalues = (Eigen::VectorXd(3) << 1.0, 1.1, 3.0).finished();
+  const double threshold = 0.25;
+  const gisym::PairRotationOptions options;
+  check(gisym::mixed_pair_rotations(s, eigenvalues, w, all, threshold, options).empty(),
+        "pair rotation: none where a coordinate is already negative");
+  const double alpha = 40 * M_PI / 180;
+  Eigen::MatrixXd mixed = s;
+  mixed.col(0) = std::cos(alpha) * s.col(0) - std::sin(alpha) * s.col(1);
+  mixed.col(1) = std::sin(alpha) * s.col(0) + std::cos(alpha) * s.col(1);
+  const double e0 = gisym::normalized_eigenfunction_energy(mixed, w, all, 0),
+               e1 = gisym::normalized_eigenfunction_energy(mixed, w, all, 1);
+  const auto rotations = gisym::mixed_pair_rotations(mixed, eigenvalues, w, all, threshold, options);
+  const double step = M_PI / options.angles / 2;
+  gisym::rotate_pairs(mixed, rotations);
+  const double unmixed = gisym::normalized_eigenfunction_energy(mixed, w, all, 0);
+  check(e0 > threshold && e1 > threshold && rotations.size() == 1 && rotations[0].coordinate == 0 &&
+            std::abs(rotations[0].angle - alpha) <= step + 1e-12 && unmixed <= threshold,
+        "pair rotation: mixed E_0, E_1 " + std::to_string(e0) + ", " + std::to_string(e1) + " (> 0.25); " +
+            std::to_string(rotations.size()) + " rotation (1) by " +
+            std::to_string(rotations.empty() ? 0.0 : rotations[0].angle * 180 / M_PI) +
+            " degrees (40, within the step); E_0 after it " + std::to_string(unmixed) + " (<= 0.25)");
+}
 
 // The orientation features under the ellipsoid's exact self-maps: a mirror (x -> -x) carries them
 // as orientation_transform(C, 6, -1) predicts, a half-turn about z (x, y -> -x, -y) as
@@ -367,6 +405,7 @@ int main() {
   test_non_repeated();
   test_signature();
   test_negative_eigenfunctions();
+  test_pair_rotation();
   test_sphere_spectrum("cotan", gisym::cotan_laplacian, 0.02);
   test_sphere_spectrum(
       "belkin",

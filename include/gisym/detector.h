@@ -9,6 +9,7 @@
 
 #include "gisym/laplace_spectrum.h"
 #include "gisym/memory_estimate.h"
+#include "gisym/pair_rotation.h"
 #include "gisym/read_mesh.h"
 #include "gisym/symmetry_detection.h"
 #include "gisym/validate_mesh.h"
@@ -54,6 +55,12 @@ struct DetectOptions {
   double repeat_tolerance = 0.02;
   // Spectral shift of the shift-invert eigensolver, on the mesh scaled to area 1.
   double shift = -1e-2;
+  // Signature coordinates whose eigenfunctions mix, rotated pairwise before the detection
+  // (pair_rotation.h). On the accuracy benchmark under Belkin-Sun-Wang, TOSCA-5k's cat5 and
+  // michael18 gained their symmetry, and cat1, cat2, dog2, michael8, FAUST's tr_reg_024 (5k
+  // and 6890) and TOSCA hires cat1 a better map (TOSCA-5k pairs within 0.05: 84.9 -> 89.8%).
+  // Rotating pairs where a coordinate is already negative lost most of TOSCA-5k horse7's map.
+  PairRotationOptions pair_rotation;
   // A mesh of more vertices is simplified to about this many (simplify_mesh(): CGAL's edge
   // collapse) and the Laplacian, the spectrum, the signature, the detection and the maps are
   // computed on the simplified mesh; each map is then carried back to every input vertex and
@@ -138,6 +145,7 @@ struct DetectReport {
   int null_eigenvalues = 1;         // leading eigenvalues that are zero: 1 unless the Laplacian is disconnected
   std::vector<int> repeated;        // eigenvalue indices dropped as repeated
   std::vector<int> signature;       // eigenvalue indices of the restricted signature's coordinates
+  std::vector<PairRotation> pair_rotations;  // applied to those coordinates, in order, before the detection
   DetectionResult detection;
   std::vector<Symmetry> symmetries;  // best first
   std::vector<std::pair<std::string, double>> timings;  // stage -> seconds

@@ -13,6 +13,10 @@ struct EigenfunctionTest {
   bool negative = false;      // normalized <= the threshold: potentially negative
 };
 
+// The normalised E_i of coordinate i (EigenfunctionTest::normalized; see below).
+double normalized_eigenfunction_energy(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
+                                       const std::vector<int>& queries, int i);
+
 // E_i for every coordinate of `signature` (#V x d), queries over `queries` with weights `w`.
 // s_i^+(p) keeps coordinate i and takes the absolute value of the others; s_i^- also negates i.
 // The nearest neighbours are exact (sign_sequence_energy).
