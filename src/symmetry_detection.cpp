@@ -245,17 +245,19 @@ struct Scorer {
   // sum_q w_q |Phi(q) C - Phi(T q)|^2 / sum_q w_q |Phi(q) C - Phi(q)|^2, each coordinate weighted by
   // 1 / lambda as in the signature. 0 for an exact symmetry, about 1 for a map no better than the
   // identity; unlike E(S), it does not penalise eigenfunctions that T mixes rather than negates.
+  // A C within rounding of the identity (a map that collapsed to it) has no such ratio: 1.
   double functional_score(const Eigen::MatrixXd& C, const Eigen::VectorXi& map) const {
     const Eigen::ArrayXd inv = basis_evals.array().inverse();
     const Eigen::MatrixXd moved = basis(queries, Eigen::all) * C;  // one product, as above
-    double num = 0, den = 0;
+    double num = 0, den = 0, scale = 0;
     for (size_t r = 0; r < queries.size(); ++r) {
       const int q = queries[r];
       const Eigen::Index k = static_cast<Eigen::Index>(r);
       num += w[q] * ((moved.row(k) - basis.row(map[k])).array().square() * inv.transpose()).sum();
       den += w[q] * ((moved.row(k) - basis.row(q)).array().square() * inv.transpose()).sum();
+      scale += w[q] * (basis.row(q).array().square() * inv.transpose()).sum();
     }
-    return den > 0 ? num / den : 1.0;
+    return den > 1e-12 * scale ? num / den : 1.0;
   }
 
   // Alternates "map from the signs" and "signs from the map" (on the coarse queries) until the
