@@ -1,8 +1,9 @@
 // Calls the stages one by one, without the CLI: read, validate, Laplacian, spectrum, signature,
-// detection, correspondence. Prints the best symmetry's sign sequence and its map's first entries.
+// pair rotations, detection, correspondence. Prints the best symmetry's sign sequence and its map's first entries.
 #include <gisym/correspondence.h>
 #include <gisym/laplace_spectrum.h>
 #include <gisym/laplacian.h>
+#include <gisym/pair_rotation.h>
 #include <gisym/read_mesh.h>
 #include <gisym/restricted_signature.h>
 #include <gisym/symmetry_detection.h>
@@ -26,8 +27,11 @@ int main(int argc, char** argv) {
   Eigen::MatrixXd evecs;
   gisym::laplace_spectrum(K, A, 30, -1e-2, evals, evecs);
   const auto indices = gisym::non_repeated_eigenvalues(evals, 0.02, 15);
-  const Eigen::MatrixXd s = gisym::restricted_signature(evals, evecs, indices);
-  const auto result = gisym::detect_symmetries(s, A, gisym::sample_vertices(static_cast<int>(V.rows()), 2000), {});
+  Eigen::MatrixXd s = gisym::restricted_signature(evals, evecs, indices);
+  const auto queries = gisym::sample_vertices(static_cast<int>(V.rows()), 2000);
+  const gisym::DetectionOptions options;
+  gisym::rotate_pairs(s, gisym::mixed_pair_rotations(s, evals(indices), A, queries, options.negative_threshold, {}));
+  const auto result = gisym::detect_symmetries(s, A, queries, options);
   if (result.symmetries.empty()) {
     std::cout << "none\n";
     return 0;
