@@ -41,7 +41,8 @@ std::vector<PairRotation> mixed_pair_rotations(const Eigen::MatrixXd& signature,
     const double step = M_PI / options.angles;
     double best_angle = 0, best = unrotated;
     for (int k = 1; k < options.angles; ++k) {
-      const double e = 2 * k == options.angles ? unrotated : energy(k * step);
+      if (2 * k == options.angles) continue;  // pi / 2 swaps the two: measured above
+      const double e = energy(k * step);
       if (e < best) best = e, best_angle = k * step;
     }
     if (best_angle == 0) continue;
