@@ -165,15 +165,18 @@ def test_mixtures_become_the_mirror(gisym_bin, data_dir, tmp_path, mesh_id, min_
 def test_pair_rotation_unmixes_eigenfunctions(gisym_bin, data_dir, tmp_path, mesh_id):
     """TOSCA-5k cat5 and michael18 under Belkin-Sun-Wang: two eigenfunctions of close eigenvalues
     mix (cat5: coordinates 4 and 5, 7% apart; michael18: 0 and 1, 25% apart), neither passes the
-    E_i test, and without pair rotations (--pair-gap 0) no symmetry is reported. With them the
-    pair is rotated and the left-right symmetry comes first: measured 93.7% and 77.3% of the
-    pairs within 0.05 * sqrt(area); required: median error within 0.10 and at least 70%."""
+    E_i test, and without pair rotations (--pair-gap 0; and without the collapse-stop rescue,
+    which then reports partial or wrong maps: 45.7% and 26.5% of the pairs) no symmetry is
+    reported. With them the pair is rotated and the left-right symmetry comes first: measured
+    93.7% and 77.3% of the pairs within 0.05 * sqrt(area); required: median error within 0.10
+    and at least 70%."""
     mesh = data_dir / mesh_id
     sym = data_dir / mesh_id.replace(".off", ".sym.txt")
     if not mesh.is_file() or not sym.is_file():
         pytest.skip("%s or its ground truth not found" % mesh)
     rotated = evaluate_mesh(mesh, sym, tmp_path / "rotated", timeout=300, binary=gisym_bin)
-    plain = evaluate_mesh(mesh, sym, tmp_path / "plain", extra=("--pair-gap", "0"), timeout=300, binary=gisym_bin)
+    plain = evaluate_mesh(mesh, sym, tmp_path / "plain", extra=("--pair-gap", "0", "--rescue-collapse-stop", "0"),
+                          timeout=300, binary=gisym_bin)
     assert rotated["ok"] and plain["ok"], (rotated["error"], plain["error"])
     reports = [json.loads((tmp_path / d / "report.json").read_text()) for d in ("rotated", "plain")]
     assert reports[1]["pair_rotations"] == [] and plain["n_symmetries"] == 0, "found without pair rotations"
@@ -182,6 +185,33 @@ def test_pair_rotation_unmixes_eigenfunctions(gisym_bin, data_dir, tmp_path, mes
           % (mesh_id, reports[0]["pair_rotations"], rotated["median0"], 100 * rotated["within05"]))
     assert rotated["median0"] <= RANKED_FIRST_MEDIAN, "symmetry-0 median error %.3f" % rotated["median0"]
     assert rotated["within05"] >= 0.70, "symmetry-0: %.1f%% of pairs within 0.05" % (100 * rotated["within05"])
+
+
+@pytest.mark.parametrize("lap", ["belkin", "cotan"])
+def test_collapse_stop_rescues_dino(gisym_bin, data_dir, tmp_path, lap):
+    """classic/dino: the paper's map is right (median 0.022), but refined in the full basis every
+    candidate slides to the identity, and nothing passes the gates (--rescue-collapse-stop 0).
+    The rescue refines them again, the basis growing only until a map starts to fix more than
+    15% of its samples, and finds the mirror: measured 76.6% (Belkin-Sun-Wang) and 75.8%
+    (cotan) of the 500 pairs within 0.05 * sqrt(area), a reflection; required: median within 0.10,
+    at least 70%, and the reported candidate marked collapse_stopped."""
+    mesh = data_dir / "classic" / "dino.off"
+    sym = data_dir / "classic" / "dino.sym.txt"
+    if not mesh.is_file() or not sym.is_file():
+        pytest.skip("%s or its ground truth not found" % mesh)
+    rescued = evaluate_mesh(mesh, sym, tmp_path / "rescued", extra=("--laplacian", lap), timeout=300, binary=gisym_bin)
+    plain = evaluate_mesh(mesh, sym, tmp_path / "plain", extra=("--laplacian", lap, "--rescue-collapse-stop", "0"),
+                          timeout=300, binary=gisym_bin)
+    assert rescued["ok"] and plain["ok"], (rescued["error"], plain["error"])
+    assert plain["n_symmetries"] == 0, "found without the rescue"
+    rep = json.loads((tmp_path / "rescued" / "report.json").read_text())
+    assert rescued["n_symmetries"] >= 1, "no symmetry reported"
+    first = rep["candidates"][rep["symmetries"][0]["candidate"]]
+    print("dino (%s): symmetry-0 %s, median %.3f, within 0.05: %.1f%%"
+          % (lap, rep["symmetries"][0]["orientation"], rescued["median0"], 100 * rescued["within05"]))
+    assert first["collapse_stopped"] and rep["symmetries"][0]["orientation"] == "reflection"
+    assert rescued["median0"] <= RANKED_FIRST_MEDIAN, "symmetry-0 median error %.3f" % rescued["median0"]
+    assert rescued["within05"] >= 0.70, "symmetry-0: %.1f%% of pairs within 0.05" % (100 * rescued["within05"])
 
 
 @pytest.mark.parametrize("mesh_id", ["faust_bcicp_5k/tr_reg_000.off", "faust_6890/tr_reg_010.ply"])

@@ -304,6 +304,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
       rounds.first = static_cast<int>(basis_size);
       rounds.step = o.final_step;
       rounds.samples = o.final_samples;
+      if (c.collapse_stopped) rounds.collapse_stop = o.detection.rescue_collapse_stop;
       local = refine_symmetry_map(final_basis, A, geodesic.graph(), local, rounds, {&orientation, c.orientation});
     }
     if (o.distortion_sources > 0) sym.distortion = geodesic(local);  // on the mesh solved on

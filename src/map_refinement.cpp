@@ -69,10 +69,21 @@ RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A,
                          const Eigen::VectorXi& image, const MapRefinementOptions& options, const Orientation& orientation) {
   const int K = static_cast<int>(basis.cols());
   RefinedMap refined{image, {}};
+  auto fixed_share = [&](const Eigen::VectorXi& map) {
+    Eigen::Index fixed = 0;
+    for (Eigen::Index r = 0; r < map.size(); ++r) fixed += map[r] == on[static_cast<size_t>(r)];
+    return static_cast<double>(fixed) / static_cast<double>(std::max<Eigen::Index>(map.size(), 1));
+  };
   for (int k = std::min(std::max(options.first, 1), K);; k = std::min(k + std::max(options.step, 1), K)) {
     refined.C = functional_map(basis, A, on, refined.image, k);
     if (k == K) return refined;
-    refined.image = sample_map(basis, refined.C, on, k, orientation);
+    Eigen::VectorXi next = sample_map(basis, refined.C, on, k, orientation);
+    if (options.collapse_stop > 0 && fixed_share(next) > options.collapse_stop &&
+        fixed_share(refined.image) <= options.collapse_stop) {
+      refined.C = functional_map(basis, A, on, refined.image, K);
+      return refined;
+    }
+    refined.image = std::move(next);
   }
 }
 

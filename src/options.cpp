@@ -185,6 +185,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_INT("refine-first", detection.refinement.first, 2, 100000, "eigenfunctions of the refinement's first round"),
       GISYM_INT("refine-restart", detection.refine_restart, 0, 100000,
                  "eigenfunctions of the first round of each candidate's second refinement (0: refined once)"),
+      GISYM_REAL("rescue-collapse-stop", detection.rescue_collapse_stop, 0, 1,
+                 "when no refined map passes the gates, the candidates are refined again, the basis growing only until a map fixes more than this share of its samples (0: no second pass)"),
       GISYM_INT("refine-step", detection.refinement.step, 1, 100000, "eigenfunctions added per refinement round"),
       GISYM_INT("orientation-functions", detection.orientation_functions, 0, 100,
                  "refined maps that pass the score and retention gates refined again as reflections, comparing n.(grad phi_i x grad phi_j) of the first N eigenfunctions; every refined map's orientation measured (0: off)"),

@@ -187,7 +187,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
   j << "  \"candidates\": " << array(r.detection.candidates, [](const Candidate& c) {
     return "{\"sign_sequence\": " + quote(to_string(c.signs)) + ", \"source\": " + quote(c.source) +
            ", \"energy\": " + num(c.energy) + ", \"identity_energy\": " + num(c.identity) + ", \"score\": " + num(c.score) +
-           ", \"consistency\": " + num(c.consistency) + ", \"fixed_share\": " + num(c.fixed) + ", \"fixed_region\": " + num(c.fixed_region) + ", \"retention\": " + num(c.retention) + ", \"coordinate_score\": " + num(c.coordinate_score) + ", \"distortion\": " + num(c.distortion) + ", \"orientation\": " + quote(orientation_word(c.orientation)) + ", \"orientation_measure\": " + num(c.orientation_measure) + ", \"kept\": " + boolean(c.kept) + "}";
+           ", \"consistency\": " + num(c.consistency) + ", \"fixed_share\": " + num(c.fixed) + ", \"fixed_region\": " + num(c.fixed_region) + ", \"retention\": " + num(c.retention) + ", \"coordinate_score\": " + num(c.coordinate_score) + ", \"distortion\": " + num(c.distortion) + ", \"orientation\": " + quote(orientation_word(c.orientation)) + ", \"orientation_measure\": " + num(c.orientation_measure) + ", \"collapse_stopped\": " + boolean(c.collapse_stopped) + ", \"kept\": " + boolean(c.kept) + "}";
   }) << ",\n";
   size_t k = 0;
   j << "  \"symmetries\": " << array(r.symmetries, [&](const Symmetry& s) {

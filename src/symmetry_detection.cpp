@@ -435,8 +435,8 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   // Refinements done, by first round and start map (source suffix only): sequences that
   // induce the same start map (compositions often do) are refined once.
   std::map<std::pair<int, std::vector<int>>, Candidate> refinements;
-  auto refine = [&](const Candidate& c) {
-    std::vector<int> starts{options.refinement.first};
+  auto refine = [&](const Candidate& c, const MapRefinementOptions& refinement) {
+    std::vector<int> starts{refinement.first};
     if (options.refine_restart > 0 && options.refine_restart != options.refinement.first) starts.push_back(options.refine_restart);
     // A refined map, its distortion measured if it passes the other gates.
     const auto measure = [&](Candidate r) {
@@ -454,9 +454,10 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
         refined.back().source = c.source + done->second.source;
         continue;
       }
-      MapRefinementOptions rounds = options.refinement;
+      MapRefinementOptions rounds = refinement;
       rounds.first = first;
       Candidate r = measure(scorer.refined(unnamed, rounds, 0));
+      r.collapse_stopped = rounds.collapse_stop > 0;
       // A map that commutes with the Laplacian is refined again from its own map, with the
       // orientation features as a reflection carries them, and replaced by the result if that is
       // an eligible reflection. Such a map may still fix much of the shape or distort it: a
@@ -466,6 +467,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
       // that passes every gate (retention 0.71, distortion 0.045).
       if (orientation && commutes(r)) {
         Candidate pulled = measure(scorer.refined(r, rounds, -1));
+        pulled.collapse_stopped = r.collapse_stopped;
         if (eligible(pulled) && pulled.orientation < 0) r = std::move(pulled);
       }
       refinements.emplace(key, r);
@@ -473,15 +475,19 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
       refined.push_back(std::move(r));
     }
   };
-  if (refining) {
-    const std::vector<Candidate> list = pool_list();
-    for (const int k : distinct(list, options.refine_candidates, [](const Candidate&) { return true; })) refine(list[static_cast<size_t>(k)]);
-  }
   auto current = [&]() { return refining ? ranked(refined) : pool_list(); };
-
-  // Compositions of good symmetries are symmetries too (the paper's Female: left-right,
-  // front-back and their composition), and those of partial ones may be.
-  {
+  // The best distinct candidates refined, the compositions of the good ones (the paper's Female:
+  // left-right, front-back and their composition; those of partial ones may be symmetries too),
+  // then the symmetries picked: refined ones within max_retention_gap of the first's retention
+  // only, left out before the max_symmetries are picked, not after, so that they take no place.
+  auto refine_compose_pick = [&](const MapRefinementOptions& refinement) {
+    refined.clear();
+    refinements.clear();
+    if (refining) {
+      const std::vector<Candidate> list = pool_list();
+      for (const int k : distinct(list, options.refine_candidates, [](const Candidate&) { return true; }))
+        refine(list[static_cast<size_t>(k)], refinement);
+    }
     const std::vector<Candidate> list = current();
     std::vector<SignSequence> good;
     for (const int p : distinct(list, options.max_symmetries, composable)) good.push_back(list[static_cast<size_t>(p)].signs);
@@ -490,17 +496,22 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
         const SignSequence signs = compose(good[a], good[b]);
         if (is_identity(signs)) continue;
         if (!refining) add_refined(signs, "composition");
-        else refine(scorer.evaluate(signs, "composition"));
+        else refine(scorer.evaluate(signs, "composition"), refinement);
       }
+    result.candidates = current();
+    const double best = refining && !result.candidates.empty() ? result.candidates.front().retention : 0;
+    result.symmetries = distinct(result.candidates, options.max_symmetries, [&](const Candidate& c) {
+      return eligible(c) && (!refining || c.retention >= best - options.max_retention_gap);
+    }, true);
+  };
+  refine_compose_pick(options.refinement);
+  // Nothing passed: once more, the refinement's basis growing only until a map starts to
+  // collapse to the identity (DetectionOptions::rescue_collapse_stop).
+  if (refining && result.symmetries.empty() && options.rescue_collapse_stop > 0) {
+    MapRefinementOptions stopped = options.refinement;
+    stopped.collapse_stop = options.rescue_collapse_stop;
+    refine_compose_pick(stopped);
   }
-
-  result.candidates = current();
-  // Refined symmetries within max_retention_gap of the first's retention only; the others are
-  // left out before the max_symmetries are picked, not after, so that they take no place.
-  const double best = refining && !result.candidates.empty() ? result.candidates.front().retention : 0;
-  result.symmetries = distinct(result.candidates, options.max_symmetries, [&](const Candidate& c) {
-    return eligible(c) && (!refining || c.retention >= best - options.max_retention_gap);
-  }, true);
   // The picked symmetries in their reported order: refined ones by retention less the
   // fixed-share penalty (DetectionOptions::fixed_share_penalty). Only their order: which
   // candidates are refined, composed and picked stays with retention alone (re-ranking those

@@ -23,6 +23,13 @@ struct MapRefinementOptions {
   // before the descent along the edges (map_from_functional_map()). The rounds on the samples
   // are exact.
   double epsilon = 0.5;
+  // The collapse stop: when a round's map fixes more than this share of the vertices `on` while
+  // the map it started from fixed at most this share, the basis stops growing, and the last map
+  // before that round gives C (in every function of the basis). 0: never stopped. A weakly
+  // symmetric shape's map can slide to the identity as finer eigenfunctions join (classic/dino:
+  // the rounds' fixed share 0.05 with 9-14 functions, 0.29 from 44 on); so does a partial
+  // symmetry's, which is how it is told apart; hence stopped only when asked (DetectionOptions).
+  double collapse_stop = 0;
 };
 
 // The orientation term of a refinement: every nearest-neighbour search also compares the

@@ -85,6 +85,14 @@ struct DetectionOptions {
   // meshes the other found (from 4: cat0, horse5 under Belkin-Sun-Wang; from 10: 5 of 26 under
   // cotan); the gates and the retention ranking then choose between the two maps.
   int refine_restart = 10;
+  // When no refined map passes the gates, every candidate is refined once more with the
+  // refinement's collapse stop at this share of fixed samples (MapRefinementOptions::
+  // collapse_stop), and the symmetries picked from those maps (0: no second pass). On the
+  // accuracy benchmark's meshes that report nothing otherwise, classic's dino then gets its
+  // mirror under both Laplacians (74-76% of pairs within 0.05); the Stanford bunny still gets
+  // nothing. Not for every mesh: stopped everywhere, FAUST-5k lost pairs (90.2 -> 89.7%), as
+  // partial symmetries, which collapse when refined in full, then kept their maps.
+  double rescue_collapse_stop = 0.15;
 };
 
 // One candidate sign sequence and how it scored.
@@ -107,6 +115,7 @@ struct Candidate {
                             // (keeps it), the sign of orientation_measure; 0: not compared
   double orientation_measure = 0;  // correlation of the orientation features moved by the map
                                    // with their rotation-predicted values (-1 to 1)
+  bool collapse_stopped = false;  // refined with the collapse stop (rescue_collapse_stop)
   bool kept = false;        // reported as a symmetry
   Eigen::VectorXi query_map;       // the images of the queries under the candidate's map
   Eigen::MatrixXd functional_map;  // refined candidates: C (K x K) of their map; else empty
