@@ -140,7 +140,9 @@ using QueryMapFixedRegion = std::function<double(const Eigen::VectorXi& image)>;
 // refines every candidate's signs against the map it induces, and ranks them by score. The best
 // candidates' maps are then refined in the eigenbasis, their signs read back from the refined
 // maps, and scored again: a partial symmetry's map collapses towards the identity there (it
-// fixes much), a true symmetry's sharpens.
+// fixes much), a true symmetry's sharpens. When no refined map passes the gates, the
+// refinement runs once more with its collapse stop (DetectionOptions::rescue_collapse_stop);
+// the result then holds that pass's candidates.
 // signature: #V x d; weights: per-vertex areas (sum 1); queries: the vertices the sums run over.
 // eigenbasis (#V x K, A-orthonormal) and eigenvalues (K): non-constant eigenpairs, ascending,
 // repeated ones included, for the map refinement and the retention check; empty to skip both.
