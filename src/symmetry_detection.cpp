@@ -437,7 +437,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   std::map<std::pair<int, std::vector<int>>, Candidate> refinements;
   auto refine = [&](const Candidate& c, const MapRefinementOptions& refinement) {
     std::vector<int> starts{refinement.first};
-    if (options.refine_restart > 0 && options.refine_restart != options.refinement.first) starts.push_back(options.refine_restart);
+    if (options.refine_restart > 0 && options.refine_restart != refinement.first) starts.push_back(options.refine_restart);
     // A refined map, its distortion measured if it passes the other gates.
     const auto measure = [&](Candidate r) {
       if (measured && passes_other_gates(r)) r.distortion = distortion(r.query_map);

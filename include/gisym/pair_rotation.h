@@ -39,8 +39,8 @@ struct PairRotation {
 
 // The rotations that unmix `signature`'s pairs, found in coordinate order (each pair after the
 // previous rotations). eigenvalues: of the signature's coordinates (ascending); weights: per
-// row; queries: the rows the E_i sums run over (their nearest neighbours are searched among
-// 2000 evenly strided rows, the sums run over 500 of the queries: a cheap, scale-free test).
+// row; queries: the rows the test runs among (the E_i's nearest neighbours are searched among
+// the queries, and its sums run over 500 of them, evenly strided: a cheap, scale-free test).
 std::vector<PairRotation> mixed_pair_rotations(const Eigen::MatrixXd& signature, const Eigen::VectorXd& eigenvalues,
                                                const Eigen::VectorXd& weights, const std::vector<int>& queries,
                                                double negative_threshold, const PairRotationOptions& options);
