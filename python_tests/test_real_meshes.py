@@ -237,6 +237,33 @@ def test_final_basis_sharpens_the_map(gisym_bin, data_dir, tmp_path, mesh_id):
     assert fine["within05"] >= coarse["within05"] + 0.01, (fine["within05"], coarse["within05"])
 
 
+@pytest.mark.parametrize("mesh_id", ["faust_bcicp_5k/tr_reg_000.off", "tosca_bcicp_5k_iso/cat5.off"])
+def test_final_projection_makes_maps_involutions(gisym_bin, data_dir, tmp_path, mesh_id):
+    """--final-projection involution (the default): each round of the final refinement projects
+    its functional map to the nearest symmetric orthogonal matrix, as an involution's is
+    (T o T = id). Against --final-projection orthogonal: the same symmetries in the same order,
+    each a map that is its own inverse on more vertices, and symmetry-0 as accurate or more.
+    Measured: the involution share 0.59 -> 0.70 and 0.51 -> 0.69 (tr_reg_000), 0.35 -> 0.42 and
+    0.20 -> 0.36 (cat5); pairs within 0.05 96.0% both (tr_reg_000), 92.8 -> 93.4% (cat5).
+    Required: every share 0.03 higher, pairs at most 1 point lower."""
+    mesh = data_dir / mesh_id
+    sym = data_dir / mesh_id.replace(".off", ".sym.txt")
+    if not mesh.is_file() or not sym.is_file():
+        pytest.skip("%s or its ground truth not found" % mesh)
+    runs = {p: evaluate_mesh(mesh, sym, tmp_path / p, extra=() if p == "involution" else ("--final-projection", p),
+                             timeout=300, binary=gisym_bin) for p in ("involution", "orthogonal")}
+    assert all(r["ok"] for r in runs.values()), [r["error"] for r in runs.values()]
+    reports = {p: json.loads((tmp_path / p / "report.json").read_text()) for p in runs}
+    assert reports["involution"]["options"]["final-projection"] == "involution"
+    sym_inv, sym_orth = reports["involution"]["symmetries"], reports["orthogonal"]["symmetries"]
+    assert [s["sign_sequence"] for s in sym_inv] == [s["sign_sequence"] for s in sym_orth]
+    shares = [(a["involution_share"], b["involution_share"]) for a, b in zip(sym_inv, sym_orth)]
+    print("%s: involution shares %s, within 0.05 %.1f%% (involution) vs %.1f%% (orthogonal)"
+          % (mesh_id, shares, 100 * runs["involution"]["within05"], 100 * runs["orthogonal"]["within05"]))
+    assert all(a >= b + 0.03 for a, b in shares), shares
+    assert runs["involution"]["within05"] >= runs["orthogonal"]["within05"] - 0.01
+
+
 def test_simplified_solve_maps_every_vertex(gisym_bin, data_dir, tmp_path):
     """--solve-vertices 5000 on FAUST-6890 tr_reg_010 (6,890 vertices): the Laplacian, the
     spectrum and the detection run on its simplification to about 5,000 vertices, the report

@@ -304,6 +304,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
       rounds.first = static_cast<int>(basis_size);
       rounds.step = o.final_step;
       rounds.samples = o.final_samples;
+      rounds.projection = o.final_projection;
       if (c.collapse_stopped) rounds.collapse_stop = o.detection.rescue_collapse_stop;
       local = refine_symmetry_map(final_basis, A, geodesic.graph(), local, rounds, {&orientation, c.orientation});
     }
@@ -313,8 +314,10 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
       // map of the simplified mesh's map (unrefined maps: that image).
       Eigen::VectorXi full = transferred_map(transfer, local);
       if (c.functional_map.size() > 0) {
-        const Eigen::MatrixXd C =
-            refine_map_on(end_basis, A, every_vertex, local, {static_cast<int>(end_basis.cols())}).C;
+        MapRefinementOptions whole;  // one round, in the whole basis
+        whole.first = static_cast<int>(end_basis.cols());
+        whole.projection = o.final_projection;
+        const Eigen::MatrixXd C = refine_map_on(end_basis, A, every_vertex, local, whole).C;
         full = map_from_functional_map(full_basis, C, *full_graph, {}, 0, {&full_orientation, c.orientation}, &full);
       }
       local = std::move(full);

@@ -24,12 +24,21 @@ Eigen::MatrixXd nearest_orthogonal(const Eigen::MatrixXd& M) {
   return svd.matrixU() * svd.matrixV().transpose();
 }
 
-// C = Phi_k^T A (Phi_k o T) over `on` (weights rescaled to the whole area), made orthogonal.
+// The symmetric orthogonal matrix nearest to M (k x k): Q sign(L) Q^T, where (M + M^T) / 2 = Q L Q^T
+// (tr(C M) = tr(C (M + M^T) / 2) for a symmetric C, largest with C's eigenvectors Q).
+Eigen::MatrixXd nearest_involution(const Eigen::MatrixXd& M) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen((M + M.transpose()) / 2);
+  const Eigen::VectorXd signs = eigen.eigenvalues().unaryExpr([](double x) { return x < 0 ? -1.0 : 1.0; });
+  return eigen.eigenvectors() * signs.asDiagonal() * eigen.eigenvectors().transpose();
+}
+
+// C = Phi_k^T A (Phi_k o T) over `on` (weights rescaled to the whole area), projected.
 Eigen::MatrixXd functional_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const std::vector<int>& on,
-                               const Eigen::VectorXi& image, int k) {
+                               const Eigen::VectorXi& image, int k, MapProjection projection) {
   const Eigen::VectorXd weights = A(on) / A(on).sum();
   const auto head = Eigen::seqN(0, k);
-  return nearest_orthogonal(basis(on, head).transpose() * weights.asDiagonal() * basis(image, head));
+  const Eigen::MatrixXd M = basis(on, head).transpose() * weights.asDiagonal() * basis(image, head);
+  return projection == MapProjection::Involution ? nearest_involution(M) : nearest_orthogonal(M);
 }
 
 // Rows of the first k basis functions at `vertices`, times C when given; then, when the
@@ -75,12 +84,12 @@ RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A,
     return static_cast<double>(fixed) / static_cast<double>(std::max<Eigen::Index>(map.size(), 1));
   };
   for (int k = std::min(std::max(options.first, 1), K);; k = std::min(k + std::max(options.step, 1), K)) {
-    refined.C = functional_map(basis, A, on, refined.image, k);
+    refined.C = functional_map(basis, A, on, refined.image, k, options.projection);
     if (k == K) return refined;
     Eigen::VectorXi next = sample_map(basis, refined.C, on, k, orientation);
     if (options.collapse_stop > 0 && fixed_share(next) > options.collapse_stop &&
         fixed_share(refined.image) <= options.collapse_stop) {
-      refined.C = functional_map(basis, A, on, refined.image, K);
+      refined.C = functional_map(basis, A, on, refined.image, K, options.projection);
       return refined;
     }
     refined.image = std::move(next);

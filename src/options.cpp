@@ -180,6 +180,16 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  "eigenfunctions the reported maps are then refined in (at most --refine-basis: not refined further)"),
       GISYM_INT("final-step", final_step, 1, 100000, "eigenfunctions added per round of that refinement"),
       GISYM_INT("final-samples", final_samples, 10, 100000000, "vertices that refinement's rounds run on"),
+      OptionSpec{"final-projection", "involution|orthogonal",
+                 "each round of that refinement projects its functional map C to the nearest symmetric orthogonal matrix (an involution's, T o T = id) or to the nearest orthogonal one",
+                 [](const DetectOptions& o) {
+                   return std::string(o.final_projection == MapProjection::Involution ? "involution" : "orthogonal");
+                 },
+                 [](DetectOptions& o, const std::string& v) {
+                   if (v == "involution") o.final_projection = MapProjection::Involution;
+                   else if (v == "orthogonal") o.final_projection = MapProjection::Orthogonal;
+                   else throw std::invalid_argument("expected involution or orthogonal, got '" + v + "'");
+                 }},
       GISYM_INT("refine-candidates", detection.refine_candidates, 0, 1000,
                  "best distinct candidates whose maps are refined and scored again (0: no refinement)"),
       GISYM_INT("refine-first", detection.refinement.first, 2, 100000, "eigenfunctions of the refinement's first round"),

@@ -401,6 +401,45 @@ void test_fixed_region() {
             " (0), mirror on a half " + std::to_string(half) + " (0.3-0.5)");
 }
 
+// refine_map_on's projections on the area-1 ellipsoid, from its mirror x -> -x with every third
+// sample sent to an arbitrary vertex: under MapProjection::Involution each round's C is symmetric
+// and orthogonal (C^2 = I, as an involution's pull-back is), under Orthogonal orthogonal; both
+// recover the mirror on the samples (within two mean edge lengths: the images are samples).
+void test_map_projection() {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  Eigen::VectorXd A;
+  const Eigen::MatrixXd basis = ellipsoid_eigenbasis(20, V, F, A);
+  Eigen::VectorXi mirror;
+  Eigen::VectorXd d2;
+  gisym::NearestNeighbors(gisym::RowMatrix(V)).nearest(gisym::RowMatrix(V * Eigen::Vector3d(-1, 1, 1).asDiagonal()), mirror, d2);
+  double edge = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) edge += (V.row(F(f, c)) - V.row(F(f, (c + 1) % 3))).norm() / (3.0 * static_cast<double>(F.rows()));
+  std::vector<int> on;
+  for (int v = 0; v < V.rows(); v += 2) on.push_back(v);
+  Eigen::VectorXi start(static_cast<Eigen::Index>(on.size()));
+  for (size_t r = 0; r < on.size(); ++r)
+    start[static_cast<Eigen::Index>(r)] = r % 3 == 0 ? static_cast<int>((r * 7919) % static_cast<size_t>(V.rows())) : mirror[on[r]];
+  for (const auto projection : {gisym::MapProjection::Involution, gisym::MapProjection::Orthogonal}) {
+    gisym::MapRefinementOptions options;
+    options.projection = projection;
+    const gisym::RefinedMap r = gisym::refine_map_on(basis, A, on, start, options);
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(r.C.rows(), r.C.cols());
+    const double orthogonal = (r.C.transpose() * r.C - I).cwiseAbs().maxCoeff();
+    const double symmetric = (r.C - r.C.transpose()).cwiseAbs().maxCoeff();
+    // The images are among the samples, the mirror's not always: right within two mean edges.
+    int right = 0;
+    for (size_t k = 0; k < on.size(); ++k)
+      right += (V.row(r.image[static_cast<Eigen::Index>(k)]) - V.row(mirror[on[k]])).norm() < 2 * edge;
+    const bool involution = projection == gisym::MapProjection::Involution;
+    const double share = static_cast<double>(right) / static_cast<double>(on.size());
+    check(orthogonal < 1e-9 && (!involution || symmetric < 1e-9) && share > 0.95,
+          std::string(involution ? "involution" : "orthogonal") + " projection: |C^T C - I| " + std::to_string(orthogonal) +
+              ", |C - C^T| " + std::to_string(symmetric) + ", the mirror on " + std::to_string(share) + " of the samples (> 0.95)");
+  }
+}
+
 int main() {
   test_non_repeated();
   test_signature();
@@ -421,6 +460,7 @@ int main() {
       0.05);
   test_belkin_spectrum();
   test_correspondence_search();
+  test_map_projection();
   test_orientation_features();
   test_simplify_and_transfer();
   test_fixed_region();

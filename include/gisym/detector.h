@@ -106,6 +106,11 @@ struct DetectOptions {
   int final_step = 10;
   // ... on this many vertices (5000 gained 0.9% more on SCAPE than 3000, 2000 0.3% less).
   int final_samples = 3000;
+  // ... each round's C projected so (and so is the C that carries the map to every vertex of a
+  // simplified mesh): a symmetry found from a sign sequence is an involution, T o T = id, and its
+  // C is then symmetric as well as orthogonal. Involution: the same symmetries, maps nearer an
+  // involution ...
+  MapProjection final_projection = MapProjection::Involution;
   // Also write symmetry-<k>.ply: the mesh with per-vertex colours that v and its image share.
   bool colored = false;
   // Refuse, before the big allocations, a mesh whose estimated peak memory (estimate_memory())

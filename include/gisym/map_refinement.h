@@ -9,6 +9,11 @@
 
 namespace gisym {
 
+// What each round's C is projected to: the nearest orthogonal matrix (an isometry's C is
+// orthogonal), or the nearest symmetric orthogonal one (an involution's: T o T = id gives C^2 = I,
+// and with C orthogonal, C = C^T).
+enum class MapProjection { Orthogonal, Involution };
+
 struct MapRefinementOptions {
   // The basis grows from this many eigenfunctions (few: the first, most stable eigenfunctions
   // fix the map's coarse structure from a rough start; from 10, maps that fix a quarter of the
@@ -30,6 +35,10 @@ struct MapRefinementOptions {
   // the rounds' fixed share 0.05 with 9-14 functions, 0.29 from 44 on); so does a partial
   // symmetry's, which is how it is told apart; hence stopped only when asked (DetectionOptions).
   double collapse_stop = 0;
+  // Orthogonal for the detection's rounds: constrained to involutions there too, the candidates'
+  // retentions moved enough to rank wrong maps first (FAUST-6890 tr_reg_018 under cotan) as often
+  // as they helped. The reported maps' rounds take DetectOptions::final_projection.
+  MapProjection projection = MapProjection::Orthogonal;
 };
 
 // The orientation term of a refinement: every nearest-neighbour search also compares the
@@ -53,7 +62,7 @@ struct RefinedMap {
 // The ZoomOut rounds on the vertices `on`, from the images `image` (image[r] = T(on[r]), any
 // vertex). basis: #V x K eigenfunctions (ascending eigenvalues, A-orthonormal); A: vertex areas.
 // Each round with the first k functions: C = Phi_k^T A (Phi_k o T) over `on` (the pull-back of
-// functions by T), projected to the nearest orthogonal matrix (an isometry's is orthogonal); then
+// functions by T), projected as options.projection says (orthogonal or symmetric orthogonal); then
 // T(v) becomes the vertex u of `on` whose Phi_k(u) is nearest to Phi_k(v) C. The sign flips of the
 // paper are C's diagonal; C also carries what they cannot: the rotations T makes inside repeated
 // eigenspaces and the mixing of nearly repeated ones.
