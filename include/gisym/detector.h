@@ -108,8 +108,9 @@ struct DetectOptions {
   int final_samples = 3000;
   // ... each round's C projected so (and so is the C that carries the map to every vertex of a
   // simplified mesh): a symmetry found from a sign sequence is an involution, T o T = id, and its
-  // C is then symmetric as well as orthogonal. Involution: the same symmetries, maps nearer an
-  // involution ...
+  // C is then symmetric as well as orthogonal. Involution keeps the symmetries and brings their
+  // maps nearer an involution (the accuracy benchmark: no dataset worse, all meshes 90.5 -> 90.8%
+  // of the pairs within 0.05 sqrt(area) under Belkin-Sun-Wang).
   MapProjection final_projection = MapProjection::Involution;
   // Also write symmetry-<k>.ply: the mesh with per-vertex colours that v and its image share.
   bool colored = false;
