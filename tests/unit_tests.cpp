@@ -413,9 +413,7 @@ void test_map_projection() {
   Eigen::VectorXi mirror;
   Eigen::VectorXd d2;
   gisym::NearestNeighbors(gisym::RowMatrix(V)).nearest(gisym::RowMatrix(V * Eigen::Vector3d(-1, 1, 1).asDiagonal()), mirror, d2);
-  double edge = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) edge += (V.row(F(f, c)) - V.row(F(f, (c + 1) % 3))).norm() / (3.0 * static_cast<double>(F.rows()));
+  const double edge = gisym::belkin_kernel_width(V, F, 1.0);  // the mean edge length
   std::vector<int> on;
   for (int v = 0; v < V.rows(); v += 2) on.push_back(v);
   Eigen::VectorXi start(static_cast<Eigen::Index>(on.size()));
