@@ -5,6 +5,8 @@
   method of geodesic.py on a bent body, band by band;
 * the true map of a shape with an exact symmetry has zero error, wrong maps have the errors
   the independent geodesics give them; a directory of maps names the best one;
+* a fin on an edge and a bow tie at a vertex, parts of their own once CGAL cuts them open: their
+  vertices get edge-path distances, the body keeps the clean mesh's (classic/suzanne on real data);
 * bad input: one-line errors, exit 3; usage errors, exit 2;
 * --colored PLYs open in trimesh with per-vertex colours shared by v and T(v); scripts/show
   writes a PNG;
@@ -181,6 +183,48 @@ def test_several_components(gisym_bin, tmp_path):
     assert out["maps"][0]["errors"]["within"]["0.25"] == 0
 
 
+def test_non_manifold_parts_get_edge_path_distances(gisym_bin, bent, tmp_path):
+    """A fin on an edge (a third face) and a bow tie at a vertex: CGAL's halfedge mesh cuts each
+    open into a part of its own, which the heat from the body never reaches (eval used to fail
+    there, exit 4). Their vertices get edge-path distances from the body; the body's own distances
+    stay those of the clean mesh, also from the vertices the cut duplicates."""
+    d, s, T = bent
+    n = s.n_vertices
+    a, b = s.F[0][:2]
+    c = s.F[len(s.F) // 2][0]
+    centre = s.V.mean(axis=0)
+    edge = np.linalg.norm(s.V[a] - s.V[b])
+    tip = (s.V[a] + s.V[b]) / 2 + edge * (((s.V[a] + s.V[b]) / 2 - centre) / np.linalg.norm((s.V[a] + s.V[b]) / 2 - centre))
+    out_c = (s.V[c] - centre) / np.linalg.norm(s.V[c] - centre)
+    bow = [s.V[c] + edge * out_c + edge * np.cross(out_c, [0, 0, 1.0]), s.V[c] + edge * out_c - edge * np.cross(out_c, [0, 0, 1.0])]
+    V = np.vstack([s.V, tip, *bow])
+    F = np.vstack([s.F, [a, b, n], [c, n + 1, n + 2]])
+    write_off(tmp_path / "fins.off", V, F)
+    write_map(tmp_path / "fins_identity.txt", np.arange(n + 3))
+
+    def floor(mesh, name, pairs):  # the identity's mean error over `pairs`, in the mesh's units
+        write_sym(tmp_path / name, np.asarray(pairs), name)
+        identity = tmp_path / "fins_identity.txt" if mesh.name == "fins.off" else d / "identity.txt"
+        out = eval_json(gisym_bin, mesh, [identity], tmp_path / name, "--max-pairs", "0")
+        assert out["mesh"]["components"] == 1
+        assert out["identity"]["mean"] is not None, out  # finite
+        return out["identity"]["mean"] * np.sqrt(out["mesh"]["area"])
+
+    # The body: mirror pairs, among them pairs whose target is a vertex the cuts duplicate.
+    body = [(i, T[i]) for i in range(0, n, 7)] + [(T[v], v) for v in (a, b, c)]
+    assert abs(floor(tmp_path / "fins.off", "body_fins.txt", body) / floor(d / "bent.off", "body_clean.txt", body) - 1) < 1e-3
+    # The fin's tip and the bow tie's corners, from the vertex each hangs on: one edge away.
+    for corner, base in ((n, a), (n + 1, c), (n + 2, c)):
+        got = floor(tmp_path / "fins.off", "corner.txt", [(corner, base)])
+        assert abs(got - np.linalg.norm(V[corner] - V[base])) < 1e-6 * got, (corner, got)  # JSON's digits
+    # From the tip (heat on the fin's own triangle) to far body vertices: through a or b, as edge
+    # paths (a few per cent longer than geodesics).
+    far = [int(i) for i in range(0, n, 97)]
+    via_a = floor(d / "bent.off", "to_a.txt", [(i, a) for i in far])
+    to_tip = floor(tmp_path / "fins.off", "to_tip.txt", [(i, n) for i in far])
+    assert 0.95 * via_a - edge < to_tip < 1.15 * (via_a + 2 * edge), (to_tip, via_a, edge)
+
+
 def test_bad_input(gisym_bin, bent, tmp_path):
     d, s, T = bent
     n = s.n_vertices
@@ -307,6 +351,25 @@ def test_real_mesh_with_bad_triangles(gisym_bin, data_dir, tmp_path):
     edge_path = dijkstra(G, indices=targets)[inverse.ravel(), sample[:, 0]].mean() / np.sqrt(total_area(V, F))
     ratio = out["identity"]["mean"] / edge_path
     assert 0.8 < ratio < 1.0, (out["identity"]["mean"], edge_path)
+
+
+def test_real_mesh_with_a_non_manifold_edge(gisym_bin, data_dir, tmp_path):
+    """classic/suzanne: a head with a non-manifold edge (four faces on it) and two eyes, separate
+    components that its mirror swaps. detect --largest-component maps the head and leaves the eyes
+    in place; eval measures it (it failed on the cut edge before): the eyes' pairs have infinite
+    error (their truth lies in the other eye), the head's are right."""
+    mesh, truth = data_dir / "classic" / "suzanne.obj", data_dir / "classic" / "suzanne.sym.txt"
+    if not (mesh.is_file() and truth.is_file()):
+        pytest.skip("classic/suzanne not in %s" % data_dir)
+    res = run_gisym(["detect", mesh, "--largest-component", "-o", tmp_path / "out", "--quiet"], binary=gisym_bin)
+    assert res.returncode == 0, res.stderr
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert report["mesh"]["components"] == 3 and report["mesh"]["used_largest_component"]
+    head = report["mesh"]["used_vertices"] / report["mesh"]["vertices"]  # 441 of 507
+    out = eval_json(gisym_bin, mesh, [tmp_path / "out" / "symmetry-0.txt"], truth, "--max-pairs", "0")
+    errors = out["maps"][0]["errors"]
+    assert errors["mean"] is None  # infinite: the eyes
+    assert 0.8 <= errors["within"]["0.05"] <= head, (errors, head)
 
 
 def test_long_tube_beyond_heat_underflow(gisym_bin, tmp_path):

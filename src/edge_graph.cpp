@@ -58,12 +58,18 @@ void EdgeGraph::within(int source, double radius, std::vector<std::pair<int, dou
 }
 
 Eigen::VectorXd EdgeGraph::distances(int source) const {
-  const size_t n = offsets_.size() - 1;
-  Eigen::VectorXd dist = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(n), std::numeric_limits<double>::infinity());
+  Eigen::VectorXd start = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(offsets_.size() - 1),
+                                                    std::numeric_limits<double>::infinity());
+  start[source] = 0;
+  return distances(start);
+}
+
+Eigen::VectorXd EdgeGraph::distances(const Eigen::VectorXd& start) const {
+  Eigen::VectorXd dist = start;
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-  dist[source] = 0;
-  heap.emplace(0.0, source);
+  for (Eigen::Index v = 0; v < dist.size(); ++v)
+    if (dist[v] < std::numeric_limits<double>::infinity()) heap.emplace(dist[v], static_cast<int>(v));
   while (!heap.empty()) {
     const auto [d, u] = heap.top();
     heap.pop();

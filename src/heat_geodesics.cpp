@@ -4,9 +4,12 @@
 #include <CGAL/Heat_method_3/Surface_mesh_geodesic_distances_3.h>
 
 #include <algorithm>
+#include <array>
 #include <limits>
+#include <map>
 
 #include "cgal_surface_mesh.h"
+#include "gisym/edge_graph.h"
 #include "gisym/error.h"
 #include "gisym/mesh_transfer.h"
 #include "gisym/simplify_mesh.h"
@@ -30,6 +33,14 @@ struct HeatGeodesics::Component {
   SurfaceMesh mesh;          // the mesh solved on; then duplicates of singular vertices, if any
   std::unique_ptr<HeatSolver> solver;
   SurfaceMesh::Property_map<SurfaceMesh::Vertex_index, double> distance;
+  // Cutting a non-manifold edge or vertex open (to_surface_mesh) appends copies of its vertices
+  // and can split the mesh into parts (a fin on an edge becomes a triangle of its own), which the
+  // heat from a source in another part never reaches. The part of each mesh vertex (copies
+  // included), the vertex each copy duplicates, and, when there are several parts, the edges of
+  // the mesh solved on, whose paths join them.
+  Eigen::VectorXi part, original;
+  std::vector<int> part_size;
+  std::unique_ptr<EdgeGraph> paths;
 
   // Builds the solver on (Vs, Fs): the component, or its simplification.
   void build(const Eigen::MatrixXd& Vs, const Eigen::MatrixXi& Fs) {
@@ -37,20 +48,60 @@ struct HeatGeodesics::Component {
     to_surface_mesh(Vs, Fs, mesh);  // duplicated singular vertices lengthen paths across them
     distance = mesh.add_property_map<SurfaceMesh::Vertex_index, double>("v:distance", 0).first;
     solver = std::make_unique<HeatSolver>(mesh);
+    const Eigen::Index count = static_cast<Eigen::Index>(mesh.number_of_vertices());
+    Eigen::MatrixXi faces(static_cast<Eigen::Index>(mesh.number_of_faces()), 3);
+    Eigen::Index f = 0;
+    for (const auto face : mesh.faces()) {
+      int c = 0;
+      for (const auto v : CGAL::vertices_around_face(mesh.halfedge(face), mesh)) faces(f, c++) = static_cast<int>(v.idx());
+      ++f;
+    }
+    part_size.assign(static_cast<size_t>(connected_components(static_cast<int>(count), faces, part)), 0);
+    for (Eigen::Index k = 0; k < count; ++k)
+      if (part[k] >= 0) ++part_size[static_cast<size_t>(part[k])];
+    // A copy sits exactly where the vertex it duplicates does.
+    original = Eigen::VectorXi::LinSpaced(count, 0, static_cast<int>(count) - 1);
+    if (count > Vs.rows()) {
+      std::map<std::array<double, 3>, int> at;
+      for (Eigen::Index k = Vs.rows() - 1; k >= 0; --k) at[{Vs(k, 0), Vs(k, 1), Vs(k, 2)}] = static_cast<int>(k);
+      for (Eigen::Index k = Vs.rows(); k < count; ++k) {
+        const auto& p = mesh.point(vertex(k));
+        original[k] = at.at({p.x(), p.y(), p.z()});
+      }
+    }
+    paths = part_size.size() > 1 ? std::make_unique<EdgeGraph>(Vs, Fs) : nullptr;
   }
   // Vertices of the mesh solved on, duplicates left out.
   Eigen::Index solved_vertices() const { return transfer ? transfer->interpolation.cols() : V.rows(); }
-  // Distances from component vertex `source` to every component vertex (false: some are not finite).
+  // Distances from component vertex `source` to every component vertex (false: some are not
+  // finite). The heat flows from the copy of the source in the largest part; a vertex takes the
+  // smallest distance of its copies, and one with no copy in that part the shortest edge path
+  // from those that have one.
   bool solve(int source, Eigen::VectorXd& out) {
     const int from = transfer ? transfer->coarse[source] : source;
+    const auto size = [&](int k) { return part[k] < 0 ? 0 : part_size[static_cast<size_t>(part[k])]; };
+    int heat_source = from;
+    for (Eigen::Index k = solved_vertices(); k < part.size(); ++k)
+      if (original[k] == from && size(static_cast<int>(k)) > size(heat_source)) heat_source = static_cast<int>(k);
     solver->clear_sources();
-    solver->add_source(vertex(from));
+    solver->add_source(vertex(heat_source));
     solver->estimate_geodesic_distances(distance);
-    Eigen::VectorXd d(solved_vertices());
-    for (Eigen::Index k = 0; k < d.size(); ++k) d[k] = distance[vertex(k)];
+    constexpr double unreached = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd d = Eigen::VectorXd::Constant(solved_vertices(), unreached);
+    for (Eigen::Index k = 0; k < part.size(); ++k) {
+      if (part[k] != part[heat_source]) continue;
+      const double value = distance[vertex(k)];
+      // CGAL writes the largest double where its distance is not a number.
+      if (!(value < std::numeric_limits<double>::max())) return false;
+      d[original[k]] = std::min(d[original[k]], value);
+    }
+    if (paths) {  // the heat's own distances kept where it reached
+      d[from] = 0;
+      const Eigen::VectorXd along_edges = paths->distances(d);
+      d = (d.array() < unreached).select(d, along_edges);
+    }
     out = transfer ? Eigen::VectorXd(transfer->interpolation * d) : d;
-    // CGAL writes the largest double where its distance is not a number.
-    return (out.array() < std::numeric_limits<double>::max()).all();
+    return true;
   }
 };
 

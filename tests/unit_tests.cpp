@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <tuple>
@@ -401,6 +402,25 @@ void test_fixed_region() {
             " (0), mirror on a half " + std::to_string(half) + " (0.3-0.5)");
 }
 
+// EdgeGraph's distances from several sources at once, on the icosphere: from two vertices with
+// start distances 0 and 0.3, the smaller of the two single-source fields with 0.3 added to the
+// second's (Dijkstra's min-plus, which the heat geodesics use to reach parts a cut separates).
+void test_edge_paths() {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  icosphere(3, V, F);
+  const gisym::EdgeGraph graph(V, F);
+  const int a = 0, b = static_cast<int>(V.rows()) / 2;
+  Eigen::VectorXd start = Eigen::VectorXd::Constant(V.rows(), std::numeric_limits<double>::infinity());
+  start[a] = 0;
+  start[b] = 0.3;
+  const Eigen::VectorXd both = graph.distances(start);
+  const Eigen::VectorXd expected = graph.distances(a).array().min(graph.distances(b).array() + 0.3);
+  const double worst = (both - expected).cwiseAbs().maxCoeff();
+  check(worst < 1e-12 && both[a] == 0 && both[b] > 0 && both[b] <= 0.3,
+        "edge paths from two sources: the smaller single-source distance (worst difference " + std::to_string(worst) + ")");
+}
+
 // refine_map_on's projections on the area-1 ellipsoid, from its mirror x -> -x with every third
 // sample sent to an arbitrary vertex: under MapProjection::Involution each round's C is symmetric
 // and orthogonal (C^2 = I, as an involution's pull-back is), under Orthogonal orthogonal; both
@@ -462,6 +482,7 @@ int main() {
   test_orientation_features();
   test_simplify_and_transfer();
   test_fixed_region();
+  test_edge_paths();
   std::printf("%d passed, %d failed\n", checks - failures, failures);
   return failures == 0 ? 0 : 1;
 }

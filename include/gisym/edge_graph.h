@@ -20,6 +20,10 @@ class EdgeGraph {
   // Edge-path distances from `source` to every vertex (infinity where unreachable).
   Eigen::VectorXd distances(int source) const;
 
+  // Edge-path distances from several sources at once: min over u of start[u] + path(u, v), for
+  // every vertex v (start: one entry a vertex, infinity for those that are not sources).
+  Eigen::VectorXd distances(const Eigen::VectorXd& start) const;
+
   // The vertices joined to v by an edge: [first, second).
   std::pair<const int*, const int*> neighbours(int v) const {
     return {neighbours_.data() + offsets_[static_cast<size_t>(v)], neighbours_.data() + offsets_[static_cast<size_t>(v) + 1]};

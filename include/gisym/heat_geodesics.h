@@ -10,8 +10,10 @@ namespace gisym {
 // CGAL's Heat_method_3 on an intrinsic Delaunay triangulation of each connected component, which
 // keeps the cotangent weights of obtuse and sliver triangles positive. V (#V x 3) and F (#F x 3,
 // validated: no degenerate faces, see validate_mesh) in any units. Each component is factored
-// once, on its first source. Singular (pinched) vertices and non-orientable components are cut
-// open by duplicating vertices, which lengthens paths across the cut.
+// once, on its first source. Singular (pinched) vertices, non-manifold edges and non-orientable
+// components are cut open by duplicating vertices, which lengthens paths across the cut. Where
+// the cut splits a component into parts, the heat flows in the part of the source's copies that
+// has the most vertices, and the other parts get edge-path (Dijkstra) distances from it.
 class HeatGeodesics {
  public:
   HeatGeodesics(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
