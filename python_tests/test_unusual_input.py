@@ -137,7 +137,9 @@ def test_asymmetric_mesh_reports_no_symmetry_with_scores(tmp_path):
     shape = shapes.asymmetric()
     out = detect(tmp_path, shape.V, shape.F)
     rep = out.report
-    assert rep["message"].startswith("no good symmetry found"), rep["message"]
+    # The gates named are those applied: refined maps, their distortion measured (the defaults).
+    assert rep["message"] == ("no good symmetry found (no candidate passes max-score, min-retention, "
+                              "max-fixed-share and max-distortion)"), rep["message"]
     assert rep["symmetries"] == [] and not out.files
     scores = [c["score"] for c in rep["candidates"]]
     assert scores and all(np.isfinite(scores)), "the candidates' scores are not all reported"
