@@ -280,6 +280,38 @@ def test_unorientable_mesh_is_solved_unsimplified(gisym_bin, cases, tmp_path):
     assert any(note.startswith("solved at full size, not simplified") for note in rep["notes"]), rep["notes"]
 
 
+def test_vertex_order_rigid_motion_and_scale(gisym_bin, cases, tmp_path):
+    """The bent body with its vertices shuffled, rotated, moved and scaled by 1e-6, 1 and 1e6:
+    the maps must name vertices in the file's own (shuffled) order and be right there, and, the
+    mesh being scaled to area 1 first, be the same at every scale (the detection's samples are
+    strided in vertex order, so the shuffled mesh's maps may differ from the original's)."""
+    case = cases["bent_body"]
+    V0, F0, T0 = case.shape.V, case.shape.F, case.shape.symmetries["x_mirror"]
+    n = len(V0)
+    rng = np.random.default_rng(5)
+    order = rng.permutation(n)  # file vertex k is the shape's vertex order[k]
+    position = np.empty(n, dtype=int)
+    position[order] = np.arange(n)
+    rotation, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    F = position[F0]
+    T = position[T0[order]]  # the true image of file vertex k, in file order
+    maps = {}
+    for scale in (1e-6, 1.0, 1e6):
+        V = (V0[order] @ rotation.T + [3.0, -2.0, 7.0]) * scale
+        mesh = tmp_path / ("scaled_%g.off" % scale)
+        write_off(mesh, V, F)
+        res = run_gisym(["detect", mesh, "-o", tmp_path / str(scale), "--quiet"], timeout=300)
+        assert res.returncode == 0, res.stderr
+        outputs = validate_outputs(tmp_path / str(scale), n, len(F))
+        assert outputs.maps, "no symmetry found at scale %g" % scale
+        maps[scale] = outputs.maps[0]
+    assert np.array_equal(maps[1e-6], maps[1.0]) and np.array_equal(maps[1e6], maps[1.0])
+    # The shape's own evaluator, with the map carried back to the shape's vertex order.
+    share = case.share_within(order[maps[1.0][position]], "x_mirror")
+    assert share >= MIN_SHARE, "shuffled, moved and scaled: %.3f of vertices within %.2f" % (share, TOL)
+    assert np.mean(maps[1.0] == T) > 0.3  # and the images are named in the file's order
+
+
 @pytest.mark.parametrize("lap", LAPLACIANS)
 def test_detection_on_a_vertex_subsample(gisym_bin, cases, tmp_path, lap):
     """--search-points below the vertex count: detection searches and refines among an evenly
