@@ -355,6 +355,21 @@ def test_failed_run_keeps_no_stale_outputs(gisym_bin, tmp_path):
     assert not list(out.glob("symmetry-*.txt"))
 
 
+@pytest.mark.parametrize("where", ["file", "below_a_file"])
+def test_unwritable_output_fails_before_the_run(gisym_bin, tmp_path, good_off, where):
+    """-o at an existing file, or below one: exit 4 (output not writable), before any stage runs
+    (without --quiet every stage prints progress; the only line on stderr is the error), the
+    file untouched and nothing created."""
+    blocker = tmp_path / "taken"
+    blocker.write_text("not a directory\n")
+    out = blocker if where == "file" else blocker / "sub"
+    res = run_gisym(["detect", good_off, "-o", out], cwd=tmp_path)
+    check_error(res, 4, must_name=str(out))
+    assert "cannot create output directory" in res.stderr
+    assert blocker.read_text() == "not a directory\n"
+    assert listing(tmp_path) == ["in", "in/good.off", "taken"]
+
+
 # --------------------------------------------------------------------------- components
 
 

@@ -11,6 +11,8 @@
 #include "gisym/options.h"
 #include "gisym/symmetry_colors.h"
 
+#include <unistd.h>
+
 namespace gisym {
 namespace {
 
@@ -236,6 +238,15 @@ std::string evaluation_json(const Evaluation& e) {
   j << "  \"geodesic_vertices\": " << e.geodesic_vertices << ",\n";
   j << "  \"seconds\": " << num(e.seconds) << "\n}\n";
   return j.str();
+}
+
+void check_output_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path existing = fs::absolute(dir, ec);
+  while (!ec && !fs::exists(existing, ec) && existing.has_relative_path()) existing = existing.parent_path();
+  if (ec || !fs::is_directory(existing, ec) || ::access(existing.c_str(), W_OK | X_OK) != 0)
+    throw computation_error("write", "cannot create output directory " + dir);
 }
 
 void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options,

@@ -23,4 +23,10 @@ std::string evaluation_json(const Evaluation& evaluation);
 void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options,
                    const Eigen::MatrixXd& V = {}, const Eigen::MatrixXi& F = {});
 
+// Before a run: throws what write_outputs() would (Computation, stage "write") when `dir` clearly
+// cannot be created or written to (a file at it or on its path, or its nearest existing
+// ancestor not a writable directory), so that a long run does not fail only at its end. Creates
+// nothing; write_outputs() still reports what this cannot foresee (a full disk, say).
+void check_output_dir(const std::string& dir);
+
 }  // namespace gisym

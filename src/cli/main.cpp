@@ -96,6 +96,7 @@ std::vector<std::string> read_list(const std::string& file) {
 
 // Runs one mesh and writes its outputs; returns the number of symmetries found.
 size_t detect_one(const std::string& mesh, const std::string& out_dir, const gisym::DetectOptions& options, bool quiet) {
+  gisym::check_output_dir(out_dir);
   gisym::Detector detector(options);
   if (!quiet) detector.set_progress([](const std::string& m) { std::cerr << "gisym: " << m << std::endl; });
   const gisym::DetectReport report = detector.run(mesh);
