@@ -181,6 +181,12 @@ def test_several_components(gisym_bin, tmp_path):
     assert out["identity"]["mean"] == 0
     assert out["maps"][0]["errors"]["mean"] is None  # infinite: no path between the spheres
     assert out["maps"][0]["errors"]["within"]["0.25"] == 0
+    assert out["maps"][0]["errors"]["infinite"] == out["truth"]["pairs"] and out["identity"]["infinite"] == 0
+    text = run_gisym(["eval", tmp_path / "two.off", tmp_path / "swap.txt", "--truth", tmp_path / "self.txt"], binary=gisym_bin)
+    assert text.returncode == 0, text.stderr
+    assert ("%s: %d of %d pairs of infinite error" % (tmp_path / "swap.txt", out["truth"]["pairs"], out["truth"]["pairs"])
+            in text.stdout), text.stdout
+    assert "identity: " not in text.stdout  # the identity has none
 
 
 def test_non_manifold_parts_get_edge_path_distances(gisym_bin, bent, tmp_path):
@@ -369,6 +375,10 @@ def test_real_mesh_with_a_non_manifold_edge(gisym_bin, data_dir, tmp_path):
     out = eval_json(gisym_bin, mesh, [tmp_path / "out" / "symmetry-0.txt"], truth, "--max-pairs", "0")
     errors = out["maps"][0]["errors"]
     assert errors["mean"] is None  # infinite: the eyes
+    # The map keeps every component in place, as the identity does: the same pairs cross
+    # components: the eyes' 66 vertices, and one head vertex whose true image is in an eye.
+    eyes = report["mesh"]["vertices"] - report["mesh"]["used_vertices"]
+    assert errors["infinite"] == out["identity"]["infinite"] >= eyes, (errors, out["identity"], eyes)
     assert 0.8 <= errors["within"]["0.05"] <= head, (errors, head)
 
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -105,6 +106,7 @@ ErrorSummary summarize_errors(const Eigen::VectorXd& errors) {
   const size_t n = sorted.size();
   if (n == 0) return s;
   s.mean = errors.mean();
+  s.infinite = static_cast<int>((errors.array() == std::numeric_limits<double>::infinity()).count());
   s.median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
   for (const double t : error_thresholds())
     s.within.push_back(double(std::upper_bound(sorted.begin(), sorted.end(), t) - sorted.begin()) / double(n));

@@ -223,7 +223,8 @@ std::string evaluation_json(const Evaluation& e) {
     std::string within;
     for (size_t t = 0; t < s.within.size(); ++t)
       within += (t ? ", " : "") + quote(num(error_thresholds()[t])) + ": " + num(s.within[t]);
-    return "{\"mean\": " + num(s.mean) + ", \"median\": " + num(s.median) + ", \"within\": {" + within + "}}";
+    return "{\"mean\": " + num(s.mean) + ", \"median\": " + num(s.median) + ", \"within\": {" + within +
+           "}, \"infinite\": " + std::to_string(s.infinite) + "}";
   };
   std::ostringstream j;
   j << "{\n  \"mesh\": {\"path\": " << quote(e.mesh_path) << ", \"vertices\": " << e.mesh.vertices

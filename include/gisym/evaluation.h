@@ -31,10 +31,13 @@ std::vector<Eigen::VectorXd> pair_errors(HeatGeodesics& geodesics, const std::ve
 // The pair-error thresholds reported, in units of sqrt(area).
 const std::vector<double>& error_thresholds();
 
-// Mean, median and, per error_thresholds() entry, the share of errors at or below it.
+// Mean, median and, per error_thresholds() entry, the share of errors at or below it; and how
+// many errors are infinite (a prediction in another component than the true image), which make
+// the mean infinite too.
 struct ErrorSummary {
   double mean = 0, median = 0;
   std::vector<double> within;
+  int infinite = 0;
 };
 ErrorSummary summarize_errors(const Eigen::VectorXd& errors);
 

@@ -269,6 +269,13 @@ int eval(const std::vector<std::string>& args) {
   };
   for (size_t m = 0; m < e.maps.size(); ++m) row(e.map_paths[m], e.maps[m]);
   row("identity", e.identity);
+  const auto infinite = [&](const std::string& name, const gisym::ErrorSummary& s) {
+    if (s.infinite > 0)
+      std::printf("%s: %d of %d pairs of infinite error (the image in another component than the true one)\n",
+                  name.c_str(), s.infinite, e.pairs);
+  };
+  for (size_t m = 0; m < e.maps.size(); ++m) infinite(e.map_paths[m], e.maps[m]);
+  infinite("identity", e.identity);
   if (e.maps.size() > 1) std::printf("best (lowest mean error): %s\n", e.map_paths[static_cast<size_t>(e.best)].c_str());
   return kExitOk;
 }
