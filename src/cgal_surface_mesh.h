@@ -32,4 +32,17 @@ inline bool to_surface_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
   return oriented && points.size() == static_cast<size_t>(V.rows());
 }
 
+// The faces of `mesh` (#F x 3 vertex indices), in its face order; after collect_garbage() (or on
+// a mesh nothing was removed from), row f is face f.
+inline Eigen::MatrixXi surface_mesh_faces(const SurfaceMesh& mesh) {
+  Eigen::MatrixXi F(static_cast<Eigen::Index>(mesh.number_of_faces()), 3);
+  Eigen::Index f = 0;
+  for (const auto face : mesh.faces()) {
+    int c = 0;
+    for (const auto v : CGAL::vertices_around_face(mesh.halfedge(face), mesh)) F(f, c++) = static_cast<int>(v.idx());
+    ++f;
+  }
+  return F;
+}
+
 }  // namespace gisym

@@ -49,14 +49,7 @@ struct HeatGeodesics::Component {
     distance = mesh.add_property_map<SurfaceMesh::Vertex_index, double>("v:distance", 0).first;
     solver = std::make_unique<HeatSolver>(mesh);
     const Eigen::Index count = static_cast<Eigen::Index>(mesh.number_of_vertices());
-    Eigen::MatrixXi faces(static_cast<Eigen::Index>(mesh.number_of_faces()), 3);
-    Eigen::Index f = 0;
-    for (const auto face : mesh.faces()) {
-      int c = 0;
-      for (const auto v : CGAL::vertices_around_face(mesh.halfedge(face), mesh)) faces(f, c++) = static_cast<int>(v.idx());
-      ++f;
-    }
-    part_size.assign(static_cast<size_t>(connected_components(static_cast<int>(count), faces, part)), 0);
+    part_size.assign(static_cast<size_t>(connected_components(static_cast<int>(count), surface_mesh_faces(mesh), part)), 0);
     for (Eigen::Index k = 0; k < count; ++k)
       if (part[k] >= 0) ++part_size[static_cast<size_t>(part[k])];
     // A copy sits exactly where the vertex it duplicates does.

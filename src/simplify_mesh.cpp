@@ -35,12 +35,7 @@ bool simplify_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int targe
     const auto& p = mesh.point(v);
     Vc.row(static_cast<Eigen::Index>(v.idx())) << p.x(), p.y(), p.z();
   }
-  Fc.resize(static_cast<Eigen::Index>(mesh.number_of_faces()), 3);
-  for (const auto f : mesh.faces()) {
-    int c = 0;
-    for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
-      Fc(static_cast<Eigen::Index>(f.idx()), c++) = static_cast<int>(v.idx());
-  }
+  Fc = surface_mesh_faces(mesh);
   return true;
 }
 
