@@ -88,8 +88,7 @@ struct HeatGeodesics::Component {
       if (!(value < std::numeric_limits<double>::max())) return false;
       d[original[k]] = std::min(d[original[k]], value);
     }
-    if (paths) {  // the heat's own distances kept where it reached
-      d[from] = 0;
+    if (paths) {  // the heat's own distances kept where it reached (0 at the source's copy)
       const Eigen::VectorXd along_edges = paths->distances(d);
       d = (d.array() < unreached).select(d, along_edges);
     }
