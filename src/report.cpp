@@ -7,11 +7,11 @@
 #include <sstream>
 #include <vector>
 
+#include <unistd.h>
+
 #include "gisym/error.h"
 #include "gisym/options.h"
 #include "gisym/symmetry_colors.h"
-
-#include <unistd.h>
 
 namespace gisym {
 namespace {
@@ -98,13 +98,10 @@ std::string colored_ply(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   return ply.str();
 }
 
-// The options of the gates a symmetry must pass (symmetry_detection.cpp's eligible()): refined
-// maps are gated by retention, and by their distortion where it is measured.
-std::string gates(const DetectOptions& options) {
-  const bool refining = options.detection.refine_candidates > 0 && options.refine_basis > 1;
-  const bool measured = refining && options.distortion_sources > 0;
-  return std::string("max-score, ") + (refining ? "min-retention, " : "") + "max-fixed-share and " +
-         (measured ? "max-distortion" : "max-coordinate-score");
+// The options of the gates a symmetry had to pass (DetectionResult::refined, measured).
+std::string gates(const DetectionResult& detection) {
+  return std::string("max-score, ") + (detection.refined ? "min-retention, " : "") + "max-fixed-share and " +
+         (detection.measured ? "max-distortion" : "max-coordinate-score");
 }
 
 }  // namespace
@@ -148,7 +145,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
   std::ostringstream j;
   j << "{\n  \"status\": \"ok\",\n";
   j << "  \"gisym_version\": " << quote(GISYM_VERSION) << ",\n";
-  j << "  \"message\": " << quote(r.symmetries.empty() ? "no good symmetry found (no candidate passes " + gates(options) + ")"
+  j << "  \"message\": " << quote(r.symmetries.empty() ? "no good symmetry found (no candidate passes " + gates(r.detection) + ")"
                                                         : std::to_string(r.symmetries.size()) + " symmetr" +
                                                               (r.symmetries.size() == 1 ? "y" : "ies") + " found")
     << ",\n";

@@ -377,6 +377,8 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
 
   const bool refining = options.refine_candidates > 0 && eigenbasis.cols() > 0;
   const bool measured = refining && static_cast<bool>(distortion);
+  result.refined = refining;
+  result.measured = measured;
   // The score and retention gates: a map close to commuting with the Laplacian, as an isometry does.
   auto commutes = [&](const Candidate& c) {
     if (c.score > options.max_score) return false;

@@ -127,6 +127,9 @@ struct DetectionResult {
   std::vector<std::vector<int>> groups;
   std::vector<Candidate> candidates;   // distinct sequences, best score first
   std::vector<int> symmetries;         // indices into candidates of the kept ones, best first
+  // The gates applied: refined maps' retention (min_retention), and then their distortion
+  // (max_distortion) where it was measured, else the coordinate score (max_coordinate_score).
+  bool refined = false, measured = false;
 };
 
 // The geodesic distortion of a map given on the queries (image[r] = T(queries[r])); see
