@@ -281,6 +281,36 @@ def mobius(n_u=120, n_v=23, half_width=0.8):
 
 
 # ---------------------------------------------------------------------------
+# a flat sheet: the in-plane mirror
+
+
+def lattice_disk(h):
+    """The triangles of the triangular lattice of spacing h (a vertex at the origin) inside the
+    unit disk, in the plane. The lattice and its triangles are symmetric under x -> -x."""
+    n = int(np.ceil(1.0 / h)) + 2
+    a, b = np.meshgrid(np.arange(-2 * n, 2 * n + 1), np.arange(-n, n + 1), indexing="ij")
+    P = np.stack([(a + b / 2.0) * h, b * np.sqrt(3.0) / 2.0 * h], axis=-1)
+    inside = (P ** 2).sum(-1) <= 1.0 + 1e-12
+    index = -np.ones(a.shape, dtype=np.int64)
+    index[inside] = np.arange(inside.sum())
+    corners = [(index[:-1, :-1], index[1:, :-1], index[:-1, 1:]), (index[1:, :-1], index[1:, 1:], index[:-1, 1:])]
+    F = np.concatenate([np.stack([c.ravel() for c in t], axis=1) for t in corners])
+    return P[inside], F[(F >= 0).all(axis=1)]
+
+
+def flat_outline(h=0.04):
+    """A flat sheet (z = 0, a boundary all round): the unit disk stretched radially by
+    r(theta) = 1 + 0.3 cos 4theta + 0.25 sin theta, which keeps x -> -x only, as classic/woody, a
+    flat figure whose data ground truth is the identity (its mirror was taken across z = 0)."""
+    P, F = lattice_disk(h)
+    theta = np.arctan2(P[:, 1], P[:, 0])
+    P = P * (1.0 + 0.3 * np.cos(4 * theta) + 0.25 * np.sin(theta))[:, None]
+    V = np.column_stack([P, np.zeros(len(P))])
+    return Shape("flat_outline", V, F, {"x_mirror": reflection_map(V, [0])},
+                 "flat sheet with a four-lobed outline: the in-plane mirror x -> -x")
+
+
+# ---------------------------------------------------------------------------
 # no symmetry
 
 
@@ -317,6 +347,7 @@ GENERATORS = {
     "articulated_body": articulated_body,
     "two_symmetries": two_symmetries,
     "mobius": mobius,
+    "flat_outline": flat_outline,
     "asymmetric": asymmetric,
 }
 

@@ -27,7 +27,7 @@ def test_mesh_is_a_single_manifold_surface(shape):
     assert shapes.n_components(len(V), F) == 1
     n_boundary, max_faces = shapes.edge_manifold_info(F)
     assert max_faces == 2, "non-manifold edge"
-    if shape.name == "mobius":
+    if shape.name in ("mobius", "flat_outline"):
         assert n_boundary > 0
     else:
         assert n_boundary == 0, "closed surface expected"

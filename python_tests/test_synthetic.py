@@ -21,7 +21,7 @@ from meshfiles import write_off, write_ply_binary
 LAPLACIANS = ["belkin", "cotan"]
 TOL = 0.05          # geodesic tolerance, in units of sqrt(total area)
 MIN_SHARE = 0.90    # share of sampled vertices that must be within TOL
-ONE_SYMMETRY = ["plain_body", "bent_body", "articulated_body", "mobius"]
+ONE_SYMMETRY = ["plain_body", "bent_body", "articulated_body", "mobius", "flat_outline"]
 ALL_SHAPES = ONE_SYMMETRY + ["two_symmetries", "asymmetric"]
 
 # The Moebius strip's spectrum is almost entirely made of (near-)repeated pairs: with
