@@ -182,11 +182,45 @@ def test_several_components(gisym_bin, tmp_path):
     assert out["maps"][0]["errors"]["mean"] is None  # infinite: no path between the spheres
     assert out["maps"][0]["errors"]["within"]["0.25"] == 0
     assert out["maps"][0]["errors"]["infinite"] == out["truth"]["pairs"] and out["identity"]["infinite"] == 0
+    assert out["maps"][0]["errors"]["finite_mean"] is None and out["identity"]["finite_mean"] == 0
     text = run_gisym(["eval", tmp_path / "two.off", tmp_path / "swap.txt", "--truth", tmp_path / "self.txt"], binary=gisym_bin)
     assert text.returncode == 0, text.stderr
-    assert ("%s: %d of %d pairs of infinite error" % (tmp_path / "swap.txt", out["truth"]["pairs"], out["truth"]["pairs"])
-            in text.stdout), text.stdout
+    assert ("%s: %d of %d pairs of infinite error (the image in another component than the true one)\n"
+            % (tmp_path / "swap.txt", out["truth"]["pairs"], out["truth"]["pairs"]) in text.stdout), text.stdout
     assert "identity: " not in text.stdout  # the identity has none
+
+
+def test_best_map_with_pairs_in_another_component(gisym_bin, tmp_path):
+    """Two spheres, the identity as truth. Maps that move the first sphere onto the second all have
+    an infinite mean: the best is the one with the fewest such pairs, then the lowest mean error
+    of its other pairs. `far` sends the second sphere to its antipodes, `near` keeps it in place,
+    `more` also moves half of the second sphere onto the first."""
+    U, F = shapes.icosphere(3)
+    n = len(U)
+    write_off(tmp_path / "two.off", np.concatenate([U, U + [5.0, 0, 0]]), np.concatenate([F, F + n]))
+    antipode = shapes.reflection_map(U, [0, 1, 2])
+    far = np.concatenate([np.arange(n) + n, antipode + n])
+    near = np.concatenate([np.arange(n) + n, np.arange(n) + n])
+    more = near.copy()
+    more[n: n + n // 2] = 0
+    for name, T in (("far", far), ("more", more), ("near", near)):
+        write_map(tmp_path / (name + ".txt"), T)
+    write_sym(tmp_path / "self.txt", np.stack([np.arange(2 * n), np.arange(2 * n)], 1), "identity")
+    maps = [tmp_path / "far.txt", tmp_path / "more.txt", tmp_path / "near.txt"]
+    out = eval_json(gisym_bin, tmp_path / "two.off", maps, tmp_path / "self.txt", "--max-pairs", "0")
+    errors = {m["file"]: m["errors"] for m in out["maps"]}
+    assert [errors[str(m)]["mean"] for m in maps] == [None] * 3
+    assert errors[str(maps[0])]["infinite"] == errors[str(maps[2])]["infinite"] == n
+    assert errors[str(maps[1])]["infinite"] > n
+    assert errors[str(maps[2])]["finite_mean"] == 0 < errors[str(maps[0])]["finite_mean"]
+    assert out["best"] == str(maps[2]), out["best"]
+    text = run_gisym(["eval", tmp_path / "two.off"] + maps + ["--truth", tmp_path / "self.txt", "--max-pairs", "0"],
+                     binary=gisym_bin)
+    assert text.returncode == 0, text.stderr
+    lines = text.stdout.splitlines()
+    assert ("%s: %d of %d pairs of infinite error (the image in another component than the true one); mean error of "
+            "the other %d: 0.0000" % (maps[2], n, 2 * n, n)) in lines, text.stdout
+    assert lines[-1] == ("best (fewest pairs of infinite error, then lowest mean error of the others): %s" % maps[2])
 
 
 def test_non_manifold_parts_get_edge_path_distances(gisym_bin, bent, tmp_path):
@@ -379,6 +413,8 @@ def test_real_mesh_with_a_non_manifold_edge(gisym_bin, data_dir, tmp_path):
     # components: the eyes' 66 vertices, and one head vertex whose true image is in an eye.
     eyes = report["mesh"]["vertices"] - report["mesh"]["used_vertices"]
     assert errors["infinite"] == out["identity"]["infinite"] >= eyes, (errors, out["identity"], eyes)
+    # The head's pairs: right, unlike the identity's.
+    assert errors["finite_mean"] < 0.05 < out["identity"]["finite_mean"], (errors, out["identity"])
     assert 0.8 <= errors["within"]["0.05"] <= head, (errors, head)
 
 

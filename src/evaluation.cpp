@@ -8,6 +8,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <tuple>
 
 #include "gisym/error.h"
 #include "gisym/read_mesh.h"
@@ -107,6 +108,9 @@ ErrorSummary summarize_errors(const Eigen::VectorXd& errors) {
   if (n == 0) return s;
   s.mean = errors.mean();
   s.infinite = static_cast<int>((errors.array() == std::numeric_limits<double>::infinity()).count());
+  s.finite_mean = s.infinite == static_cast<int>(n) ? std::numeric_limits<double>::quiet_NaN()
+                                                    : std::accumulate(sorted.begin(), sorted.end() - s.infinite, 0.0) /
+                                                          static_cast<double>(n - static_cast<size_t>(s.infinite));
   s.median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
   for (const double t : error_thresholds())
     s.within.push_back(double(std::upper_bound(sorted.begin(), sorted.end(), t) - sorted.begin()) / double(n));
@@ -144,7 +148,9 @@ Evaluation evaluate_maps(const std::string& mesh_path, const std::vector<std::st
   e.identity = summarize_errors(errors.back());
   for (size_t m = 1; m < e.maps.size(); ++m) {
     const ErrorSummary &a = e.maps[m], &b = e.maps[static_cast<size_t>(e.best)];
-    if (a.mean < b.mean || (a.mean == b.mean && a.median < b.median)) e.best = static_cast<int>(m);
+    // Fewer pairs in the wrong component first: with any, every mean is infinite.
+    if (std::make_tuple(a.infinite, a.finite_mean, a.median) < std::make_tuple(b.infinite, b.finite_mean, b.median))
+      e.best = static_cast<int>(m);
   }
   return e;
 }

@@ -221,7 +221,7 @@ std::string evaluation_json(const Evaluation& e) {
     for (size_t t = 0; t < s.within.size(); ++t)
       within += (t ? ", " : "") + quote(num(error_thresholds()[t])) + ": " + num(s.within[t]);
     return "{\"mean\": " + num(s.mean) + ", \"median\": " + num(s.median) + ", \"within\": {" + within +
-           "}, \"infinite\": " + std::to_string(s.infinite) + "}";
+           "}, \"infinite\": " + std::to_string(s.infinite) + ", \"finite_mean\": " + num(s.finite_mean) + "}";
   };
   std::ostringstream j;
   j << "{\n  \"mesh\": {\"path\": " << quote(e.mesh_path) << ", \"vertices\": " << e.mesh.vertices

@@ -33,11 +33,12 @@ const std::vector<double>& error_thresholds();
 
 // Mean, median and, per error_thresholds() entry, the share of errors at or below it; and how
 // many errors are infinite (a prediction in another component than the true image), which make
-// the mean infinite too.
+// the mean infinite too, and the mean of the others (NaN when none is finite).
 struct ErrorSummary {
   double mean = 0, median = 0;
   std::vector<double> within;
   int infinite = 0;
+  double finite_mean = 0;  // of the finite errors
 };
 ErrorSummary summarize_errors(const Eigen::VectorXd& errors);
 
@@ -50,7 +51,7 @@ struct Evaluation {
   std::vector<std::string> map_paths;
   std::vector<ErrorSummary> maps;             // per map_paths entry
   ErrorSummary identity;                      // the identity map: the floor any map must beat
-  int best = 0;                               // index of the map with the lowest mean (then median) error
+  int best = 0;  // index of the map with the fewest infinite errors, then the lowest mean of the others, then median
   double seconds = 0;                         // geodesics and errors, reading excluded
   int geodesic_vertices = 0;                  // > 0: geodesics solved on a simplification of this many
                                               // vertices (HeatGeodesics::simplified_vertices())

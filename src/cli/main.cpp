@@ -270,13 +270,21 @@ int eval(const std::vector<std::string>& args) {
   for (size_t m = 0; m < e.maps.size(); ++m) row(e.map_paths[m], e.maps[m]);
   row("identity", e.identity);
   const auto infinite = [&](const std::string& name, const gisym::ErrorSummary& s) {
-    if (s.infinite > 0)
-      std::printf("%s: %d of %d pairs of infinite error (the image in another component than the true one)\n",
-                  name.c_str(), s.infinite, e.pairs);
+    if (s.infinite == 0) return;
+    std::printf("%s: %d of %d pairs of infinite error (the image in another component than the true one)", name.c_str(),
+                s.infinite, e.pairs);
+    if (s.infinite < e.pairs) std::printf("; mean error of the other %d: %.4f", e.pairs - s.infinite, s.finite_mean);
+    std::printf("\n");
   };
   for (size_t m = 0; m < e.maps.size(); ++m) infinite(e.map_paths[m], e.maps[m]);
   infinite("identity", e.identity);
-  if (e.maps.size() > 1) std::printf("best (lowest mean error): %s\n", e.map_paths[static_cast<size_t>(e.best)].c_str());
+  if (e.maps.size() > 1) {
+    const bool any_infinite =
+        std::any_of(e.maps.begin(), e.maps.end(), [](const gisym::ErrorSummary& s) { return s.infinite > 0; });
+    std::printf("best (%s): %s\n",
+                any_infinite ? "fewest pairs of infinite error, then lowest mean error of the others" : "lowest mean error",
+                e.map_paths[static_cast<size_t>(e.best)].c_str());
+  }
   return kExitOk;
 }
 
