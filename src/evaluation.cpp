@@ -106,11 +106,13 @@ ErrorSummary summarize_errors(const Eigen::VectorXd& errors) {
   std::sort(sorted.begin(), sorted.end());
   const size_t n = sorted.size();
   if (n == 0) return s;
-  s.mean = errors.mean();
-  s.infinite = static_cast<int>((errors.array() == std::numeric_limits<double>::infinity()).count());
-  s.finite_mean = s.infinite == static_cast<int>(n) ? std::numeric_limits<double>::quiet_NaN()
-                                                    : std::accumulate(sorted.begin(), sorted.end() - s.infinite, 0.0) /
-                                                          static_cast<double>(n - static_cast<size_t>(s.infinite));
+  // Infinite errors sort last; the mean is the finite ones' when there are no others.
+  const auto finite_end = std::lower_bound(sorted.begin(), sorted.end(), std::numeric_limits<double>::infinity());
+  const size_t finite = static_cast<size_t>(finite_end - sorted.begin());
+  s.infinite = static_cast<int>(n - finite);
+  s.finite_mean = finite > 0 ? std::accumulate(sorted.begin(), finite_end, 0.0) / static_cast<double>(finite)
+                             : std::numeric_limits<double>::quiet_NaN();
+  s.mean = s.infinite > 0 ? std::numeric_limits<double>::infinity() : s.finite_mean;
   s.median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
   for (const double t : error_thresholds())
     s.within.push_back(double(std::upper_bound(sorted.begin(), sorted.end(), t) - sorted.begin()) / double(n));
