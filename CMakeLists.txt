@@ -42,6 +42,7 @@ include(CGAL_Eigen3_support)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 find_package(FlannHeaders REQUIRED)      # FLANN's C++ API is header-only
 find_package(Cholmod REQUIRED)           # SuiteSparse 5.12 ships no CMake config
+find_package(Threads REQUIRED)           # parallel_for
 
 # Shared, so that consumers of the installed package need only Eigen (the rest stays private).
 add_library(gisym SHARED
@@ -55,6 +56,7 @@ add_library(gisym SHARED
   src/laplace_spectrum.cpp
   src/refine_spectrum.cpp
   src/restricted_signature.cpp
+  src/parallel.cpp
   src/nearest_neighbors.cpp
   src/sign_sequence.cpp
   src/negative_eigenfunctions.cpp
@@ -80,7 +82,7 @@ target_include_directories(gisym PUBLIC
 target_link_libraries(gisym
   PUBLIC Eigen3::Eigen
   PRIVATE Spectra::Spectra OpenMeshCore CGAL::CGAL CGAL::Eigen3_support
-          gisym_flann_headers gisym_cholmod)
+          gisym_flann_headers gisym_cholmod Threads::Threads)
 target_compile_definitions(gisym PRIVATE GISYM_VERSION="${PROJECT_VERSION}")
 target_compile_options(gisym PUBLIC ${GISYM_ARCH_FLAGS})
 set_target_properties(gisym PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -15,6 +15,7 @@
 #include "gisym/laplacian.h"
 #include "gisym/mesh_transfer.h"
 #include "gisym/orientation_features.h"
+#include "gisym/parallel.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/simplify_mesh.h"
 
@@ -28,6 +29,12 @@ class StageTimer {
     const auto now = std::chrono::steady_clock::now();
     timings_.emplace_back(stage, std::chrono::duration<double>(now - start_).count());
     start_ = now;
+  }
+  // Stages that ran at the same time (parallel_for), each timed on its own, then the next
+  // stage's clock started.
+  void done_together(const std::vector<std::pair<std::string, double>>& stages) {
+    for (const auto& stage : stages) timings_.push_back(stage);
+    start_ = std::chrono::steady_clock::now();
   }
 
  private:
@@ -82,9 +89,11 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   if (o.dims < 1) throw Error(ErrorKind::Computation, "options: dims must be at least 1");
   if (o.solve_vertices > 0 && o.solve_vertices < least_vertices(o))
     throw Error(ErrorKind::Computation, "options: solve_vertices must be 0 or at least dims + 3");
+  const ThreadLimit thread_limit_of_run(o.threads);
   DetectReport report;
   report.mesh_path = path;
   report.read = read;
+  report.threads = thread_limit();
   StageTimer timer(report.timings);
 
   // 1. Validate; keep one component; scale to area 1 (makes every threshold scale-free).
@@ -157,26 +166,41 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
                                             " of memory, more than --max-memory " + format_size(static_cast<double>(o.max_memory)));
   timer.done("memory estimate");
 
-  // 2. Laplacian.
+  // 2. Laplacian, and (3a) under Belkin-Sun-Wang the cotangent refinement basis: independent
+  // of each other, so computed at the same time when there are threads for both (their
+  // timings then overlap).
   progress("Laplacian (" + std::string(belkin ? "belkin" : "cotan") + ") on " +
            std::to_string(V.rows()) + " vertices");
+  if (cotan_refinement)
+    progress("eigensolve: " + std::to_string(cotan_count) + " cotangent eigenpairs (the refinement's basis)");
   Eigen::SparseMatrix<double> K;
   Eigen::VectorXd A;
-  if (belkin)
-    belkin_laplacian(V, F, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, K, A);
-  else
-    cotan_laplacian(V, F, K, A);
+  CotanSpectrum cotan;  // the refinement's basis under Belkin-Sun-Wang, and LOBPCG's start
+  std::vector<std::pair<std::string, double>> stage_times{{"laplacian", 0.0}, {"refinement basis", 0.0}};
+  const auto timed = [&](size_t stage, const auto& compute) {
+    const auto start = std::chrono::steady_clock::now();
+    compute();
+    stage_times[stage].second = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  parallel_for(cotan_refinement ? 2 : 1, 1, [&](long begin, long end) {
+    for (long task = begin; task < end; ++task) {
+      if (task == 0)
+        timed(0, [&] {
+          if (belkin)
+            belkin_laplacian(V, F, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, K, A);
+          else
+            cotan_laplacian(V, F, K, A);
+        });
+      else
+        timed(1, [&] { cotan = cotan_spectrum(V, F, cotan_count, o.shift); });
+    }
+  });
+  if (!cotan_refinement) stage_times.pop_back();
+  timer.done_together(stage_times);
   if (!o.export_matrices.empty()) export_matrices(o.export_matrices, K, A);
-  timer.done("laplacian");
 
   // 3. Spectrum: more eigenpairs while fewer than d non-repeated ones are found.
   Eigen::MatrixXd evecs;
-  CotanSpectrum cotan;  // the refinement's basis under Belkin-Sun-Wang, and LOBPCG's start
-  if (cotan_refinement) {
-    progress("eigensolve: " + std::to_string(cotan_count) + " cotangent eigenpairs (the refinement's basis)");
-    cotan = cotan_spectrum(V, F, cotan_count, o.shift);
-    timer.done("refinement basis");
-  }
   for (;;) {
     progress("eigensolve: " + std::to_string(count) + " eigenpairs");
     if (preconditioned) {

@@ -13,9 +13,14 @@ GeodesicDistortion::GeodesicDistortion(const Eigen::MatrixXd& V, const Eigen::Ma
       scale_(1.0 / std::sqrt(surface_area(V, F))) {}
 
 const Eigen::VectorXd& GeodesicDistortion::field(int source) {
-  auto it = fields_.find(source);
-  if (it == fields_.end()) it = fields_.emplace(source, graph_.distances(source)).first;
-  return it->second;
+  {
+    const std::lock_guard<std::mutex> lock(fields_mutex_);
+    if (const auto it = fields_.find(source); it != fields_.end()) return it->second;
+  }
+  // Computed unlocked; two threads that both compute a field get the same one, kept once.
+  Eigen::VectorXd distances = graph_.distances(source);
+  const std::lock_guard<std::mutex> lock(fields_mutex_);
+  return fields_.emplace(source, std::move(distances)).first->second;
 }
 
 double GeodesicDistortion::operator()(const Eigen::VectorXi& map) {

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "gisym/nearest_neighbors.h"
+#include "gisym/parallel.h"
 #include "gisym/symmetry_detection.h"
 
 namespace gisym {
@@ -122,42 +123,45 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
     std::vector<int> block_vertices(static_cast<size_t>(count));
     std::iota(block_vertices.begin(), block_vertices.end(), static_cast<int>(first));
     const RowMatrix queries = basis_rows(basis, block_vertices, K, &C, orientation);
-    Eigen::MatrixXi from;  // the vertices each query descends from
-    if (initial) {
-      from = initial->segment(first, count);
-    } else {
-      tree->nearest(queries, descents, from, epsilon);
-      from = from.unaryExpr([&](int k) { return starts[static_cast<size_t>(k)]; });
-    }
-    for (Eigen::Index r = 0; r < count; ++r) {
-      int image_r = -1;
-      double image_d = 0;
-      for (Eigen::Index c = 0; c < from.cols(); ++c) {
-        int u = from(r, c);
-        double best = (rows.row(u) - queries.row(r)).squaredNorm();
-        int next = u;
-        bool moved = true;
-        const auto consider = [&](int x) {
-          const double d = (rows.row(x) - queries.row(r)).squaredNorm();
-          if (d < best) best = d, next = x, moved = true;
-        };
-        // Downhill to the nearest of the one ring, then of the two ring (the embedding's
-        // distance ripples at the scale of an edge).
-        while (moved) {
-          moved = false;
-          const auto [begin, end] = graph.neighbours(u);
-          for (const int* w = begin; w != end; ++w) consider(*w);
-          if (!moved)
-            for (const int* w = begin; w != end; ++w) {
-              const auto [begin2, end2] = graph.neighbours(*w);
-              for (const int* x = begin2; x != end2; ++x) consider(*x);
-            }
-          u = next;
-        }
-        if (image_r < 0 || best < image_d) image_r = u, image_d = best;
+    // The queries' descents, shared among the threads: each reads the tree and the graph only.
+    parallel_for(count, 2048, [&](long begin, long end) {
+      Eigen::MatrixXi from;  // the vertices each query descends from
+      if (initial) {
+        from = initial->segment(first + begin, end - begin);
+      } else {
+        tree->nearest(queries.middleRows(begin, end - begin), descents, from, epsilon);
+        from = from.unaryExpr([&](int k) { return starts[static_cast<size_t>(k)]; });
       }
-      image[first + r] = image_r;
-    }
+      for (Eigen::Index r = begin; r < end; ++r) {
+        int image_r = -1;
+        double image_d = 0;
+        for (Eigen::Index c = 0; c < from.cols(); ++c) {
+          int u = from(r - begin, c);
+          double best = (rows.row(u) - queries.row(r)).squaredNorm();
+          int next = u;
+          bool moved = true;
+          const auto consider = [&](int x) {
+            const double d = (rows.row(x) - queries.row(r)).squaredNorm();
+            if (d < best) best = d, next = x, moved = true;
+          };
+          // Downhill to the nearest of the one ring, then of the two ring (the embedding's
+          // distance ripples at the scale of an edge).
+          while (moved) {
+            moved = false;
+            const auto [begin1, end1] = graph.neighbours(u);
+            for (const int* w = begin1; w != end1; ++w) consider(*w);
+            if (!moved)
+              for (const int* w = begin1; w != end1; ++w) {
+                const auto [begin2, end2] = graph.neighbours(*w);
+                for (const int* x = begin2; x != end2; ++x) consider(*x);
+              }
+            u = next;
+          }
+          if (image_r < 0 || best < image_d) image_r = u, image_d = best;
+        }
+        image[first + r] = image_r;
+      }
+    });
   }
   return image;
 }

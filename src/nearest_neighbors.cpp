@@ -6,6 +6,8 @@
 #include <limits>
 #include <vector>
 
+#include "gisym/parallel.h"
+
 namespace gisym {
 
 struct NearestNeighbors::Impl {
@@ -83,38 +85,45 @@ void all_pairs_nearest(const RowMatrix& queries_in, const RowMatrix& points_in, 
   const Eigen::VectorXf point_norms = points.rowwise().squaredNorm();
   const Eigen::Index m = queries.rows(), n = points.rows();
   // Blocks of 128 queries by 512 points: their products (256 KiB) stay in the cache between the
-  // product and the minimum (1.5x faster than whole rows of 5000 points).
+  // product and the minimum (1.5x faster than whole rows of 5000 points). The query blocks are
+  // shared among the threads.
   const Eigen::Index query_block = 128, point_block = 512;
   index.setZero(m);
   squared_distance.resize(m);
-  Eigen::MatrixXf dot(std::min(query_block, m), std::min(point_block, n));  // column j: point j's products
-  Eigen::VectorXf nearest(dot.rows());
-  for (Eigen::Index start = 0; start < m; start += query_block) {
-    const Eigen::Index rows = std::min(query_block, m - start);
-    nearest.head(rows).setConstant(std::numeric_limits<float>::infinity());
-    int* best = index.data() + start;
-    for (Eigen::Index first = 0; first < n; first += point_block) {
-      const Eigen::Index cols = std::min(point_block, n - first);
-      dot.topLeftCorner(rows, cols).noalias() =
-          queries.middleRows(start, rows) * points.middleRows(first, cols).transpose();
-      // Squared distances less each query's own |a|^2, which does not change its nearest point;
-      // the running minimum over the points runs across the queries, a loop the compiler
-      // vectorises (a minimum down each column would not be). The first nearest point is kept.
-      for (Eigen::Index j = 0; j < cols; ++j) {
-        const float* column = dot.col(j).data();
-        const float norm = point_norms[first + j];
-        const int point = static_cast<int>(first + j);
-        for (Eigen::Index r = 0; r < rows; ++r) {
-          const float distance = norm - 2.0f * column[r];
-          const bool nearer = distance < nearest[r];
-          nearest[r] = nearer ? distance : nearest[r];
-          best[r] = nearer ? point : best[r];
+  const auto search_blocks = [&](long begin, long end) {
+    Eigen::MatrixXf dot(std::min(query_block, m), std::min(point_block, n));  // column j: point j's products
+    Eigen::VectorXf nearest(dot.rows());
+    for (Eigen::Index start = begin * query_block; start < std::min(m, end * query_block); start += query_block) {
+      const Eigen::Index rows = std::min(query_block, m - start);
+      nearest.head(rows).setConstant(std::numeric_limits<float>::infinity());
+      int* best = index.data() + start;
+      for (Eigen::Index first = 0; first < n; first += point_block) {
+        const Eigen::Index cols = std::min(point_block, n - first);
+        dot.topLeftCorner(rows, cols).noalias() =
+            queries.middleRows(start, rows) * points.middleRows(first, cols).transpose();
+        // Squared distances less each query's own |a|^2, which does not change its nearest point;
+        // the running minimum over the points runs across the queries, a loop the compiler
+        // vectorises (a minimum down each column would not be). The first nearest point is kept.
+        for (Eigen::Index j = 0; j < cols; ++j) {
+          const float* column = dot.col(j).data();
+          const float norm = point_norms[first + j];
+          const int point = static_cast<int>(first + j);
+          for (Eigen::Index r = 0; r < rows; ++r) {
+            const float distance = norm - 2.0f * column[r];
+            const bool nearer = distance < nearest[r];
+            nearest[r] = nearer ? distance : nearest[r];
+            best[r] = nearer ? point : best[r];
+          }
         }
       }
+      for (Eigen::Index r = 0; r < rows; ++r)
+        squared_distance[start + r] = (queries_in.row(start + r) - points_in.row(best[r])).squaredNorm();
     }
-    for (Eigen::Index r = 0; r < rows; ++r)
-      squared_distance[start + r] = (queries_in.row(start + r) - points_in.row(best[r])).squaredNorm();
-  }
+  };
+  // A thread per at least 2^22 multiplications (about a millisecond; starting a thread costs tens
+  // of microseconds): 3 blocks of queries among 1000 points in 15 dimensions.
+  const long per_block = static_cast<long>(query_block * std::max<Eigen::Index>(n * queries.cols(), 1));
+  parallel_for((m + query_block - 1) / query_block, ((1L << 22) + per_block - 1) / per_block, search_blocks);
 }
 
 }  // namespace gisym

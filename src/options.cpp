@@ -139,6 +139,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  "default: 80% of this machine's memory",
                  [](const DetectOptions& o) { return std::to_string(o.max_memory); },
                  [](DetectOptions& o, const std::string& v) { o.max_memory = parse_size(v); }},
+      GISYM_INT("threads", threads, 0, 1024,
+                "most threads of the parallel stages (0: one per core of this machine); the results do not depend on it"),
       GISYM_REAL("negative-threshold", detection.negative_threshold, 0, 10,
                  "normalised E_i at or below which an eigenfunction is potentially negative (paper 4.1)"),
       GISYM_REAL("coupling-threshold", detection.coupling_threshold, 0, 10,

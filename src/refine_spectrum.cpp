@@ -9,6 +9,7 @@
 #include "gisym/error.h"
 #include "gisym/laplace_spectrum.h"
 #include "gisym/laplacian.h"
+#include "gisym/parallel.h"
 
 namespace gisym {
 namespace {
@@ -54,12 +55,15 @@ Eigen::MatrixXd symmetric_product(const Eigen::SparseMatrix<double>& K, const Ei
   const int* outer = K.outerIndexPtr();
   const int* inner = K.innerIndexPtr();
   const double* value = K.valuePtr();
-  for (Eigen::Index i = 0; i < K.outerSize(); ++i) {
-    Eigen::Map<Eigen::RowVectorXd> y(Y.data() + i * m, m);
-    const int end = K.isCompressed() ? outer[i + 1] : outer[i] + K.innerNonZeroPtr()[i];
-    for (int k = outer[i]; k < end; ++k)
-      y.noalias() += value[k] * Eigen::Map<const Eigen::RowVectorXd>(Xr.data() + static_cast<Eigen::Index>(inner[k]) * m, m);
-  }
+  // Rows of Y shared among the threads (each row's sum in the same order on any thread).
+  parallel_for(K.outerSize(), 1024, [&](long begin, long end_row) {
+    for (Eigen::Index i = begin; i < end_row; ++i) {
+      Eigen::Map<Eigen::RowVectorXd> y(Y.data() + i * m, m);
+      const int end = K.isCompressed() ? outer[i + 1] : outer[i] + K.innerNonZeroPtr()[i];
+      for (int k = outer[i]; k < end; ++k)
+        y.noalias() += value[k] * Eigen::Map<const Eigen::RowVectorXd>(Xr.data() + static_cast<Eigen::Index>(inner[k]) * m, m);
+    }
+  });
   return Y;
 }
 

@@ -211,7 +211,8 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     j << (first ? "" : ", ") << quote(stage) << ": " << num(seconds);
     first = false;
   }
-  j << "}\n}\n";
+  j << "},\n";
+  j << "  \"threads\": " << r.threads << "\n}\n";
   return j.str();
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 
+#include "gisym/parallel.h"
+
 namespace gisym {
 namespace {
 
@@ -436,28 +438,39 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   std::vector<Candidate> refined;
   // Refinements done, by first round and start map (source suffix only): sequences that
   // induce the same start map (compositions often do) are refined once.
-  std::map<std::pair<int, std::vector<int>>, Candidate> refinements;
-  auto refine = [&](const Candidate& c, const MapRefinementOptions& refinement) {
+  using RefinementKey = std::pair<int, std::vector<int>>;
+  std::map<RefinementKey, Candidate> refinements;
+  // A refined map, its distortion measured if it passes the other gates.
+  const auto measure = [&](Candidate r) {
+    if (measured && passes_other_gates(r)) r.distortion = distortion(r.query_map);
+    return r;
+  };
+  // Each candidate's map refined from each first round (refinement.first, then refine_restart),
+  // appended to `refined` in that order. The refinements not done before run in parallel (tasks
+  // of uneven cost: some are refined twice, below).
+  auto refine = [&](const std::vector<Candidate>& candidates, const MapRefinementOptions& refinement) {
     std::vector<int> starts{refinement.first};
     if (options.refine_restart > 0 && options.refine_restart != refinement.first) starts.push_back(options.refine_restart);
-    // A refined map, its distortion measured if it passes the other gates.
-    const auto measure = [&](Candidate r) {
-      if (measured && passes_other_gates(r)) r.distortion = distortion(r.query_map);
-      return r;
-    };
-    const Eigen::VectorXi start = scorer.coarse_start(c);
-    const std::vector<int> start_map(start.data(), start.data() + start.size());
-    Candidate unnamed = c;
-    unnamed.source.clear();
-    for (const int first : starts) {
-      const auto key = std::make_pair(first, start_map);
-      if (const auto done = refinements.find(key); done != refinements.end()) {
-        refined.push_back(done->second);
-        refined.back().source = c.source + done->second.source;
-        continue;
+    std::vector<RefinementKey> keys;                             // per candidate and start
+    std::vector<std::pair<RefinementKey, const Candidate*>> new_refinements;
+    for (const Candidate& c : candidates) {
+      const Eigen::VectorXi start = scorer.coarse_start(c);
+      const std::vector<int> start_map(start.data(), start.data() + start.size());
+      for (const int first : starts) {
+        RefinementKey key(first, start_map);
+        const bool queued = std::any_of(new_refinements.begin(), new_refinements.end(),
+                                        [&](const auto& job) { return job.first == key; });
+        if (!queued && !refinements.count(key)) new_refinements.emplace_back(key, &c);
+        keys.push_back(std::move(key));
       }
+    }
+    std::vector<Candidate> done(new_refinements.size());
+    parallel_tasks(static_cast<long>(new_refinements.size()), [&](long j) {
+      const auto& [key, candidate] = new_refinements[static_cast<size_t>(j)];
+      Candidate unnamed = *candidate;
+      unnamed.source.clear();
       MapRefinementOptions rounds = refinement;
-      rounds.first = first;
+      rounds.first = key.first;
       Candidate r = measure(scorer.refined(unnamed, rounds, 0));
       r.collapse_stopped = rounds.collapse_stop > 0;
       // A map that commutes with the Laplacian is refined again from its own map, with the
@@ -472,9 +485,12 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
         pulled.collapse_stopped = r.collapse_stopped;
         if (eligible(pulled) && pulled.orientation < 0) r = std::move(pulled);
       }
-      refinements.emplace(key, r);
-      r.source = c.source + r.source;
-      refined.push_back(std::move(r));
+      done[static_cast<size_t>(j)] = std::move(r);
+    });
+    for (size_t j = 0; j < done.size(); ++j) refinements.emplace(new_refinements[j].first, std::move(done[j]));
+    for (size_t k = 0; k < keys.size(); ++k) {
+      refined.push_back(refinements.at(keys[k]));
+      refined.back().source = candidates[k / starts.size()].source + refined.back().source;
     }
   };
   auto current = [&]() { return refining ? ranked(refined) : pool_list(); };
@@ -487,19 +503,23 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     refinements.clear();
     if (refining) {
       const std::vector<Candidate> list = pool_list();
+      std::vector<Candidate> best;
       for (const int k : distinct(list, options.refine_candidates, [](const Candidate&) { return true; }))
-        refine(list[static_cast<size_t>(k)], refinement);
+        best.push_back(list[static_cast<size_t>(k)]);
+      refine(best, refinement);
     }
     const std::vector<Candidate> list = current();
     std::vector<SignSequence> good;
     for (const int p : distinct(list, options.max_symmetries, composable)) good.push_back(list[static_cast<size_t>(p)].signs);
+    std::vector<Candidate> compositions;
     for (size_t a = 0; a < good.size(); ++a)
       for (size_t b = a + 1; b < good.size(); ++b) {
         const SignSequence signs = compose(good[a], good[b]);
         if (is_identity(signs)) continue;
         if (!refining) add_refined(signs, "composition");
-        else refine(scorer.evaluate(signs, "composition"), refinement);
+        else compositions.push_back(scorer.evaluate(signs, "composition"));
       }
+    if (refining) refine(compositions, refinement);
     result.candidates = current();
     const double best = refining && !result.candidates.empty() ? result.candidates.front().retention : 0;
     result.symmetries = distinct(result.candidates, options.max_symmetries, [&](const Candidate& c) {

@@ -6,7 +6,11 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -21,6 +25,7 @@
 #include "gisym/negative_eigenfunctions.h"
 #include "gisym/orientation_features.h"
 #include "gisym/pair_rotation.h"
+#include "gisym/parallel.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/sign_sequence.h"
 #include "gisym/simplify_mesh.h"
@@ -458,7 +463,55 @@ void test_map_projection() {
   }
 }
 
+// parallel_for and parallel_tasks: every index once, on the threads the limit allows (nested
+// calls on their own thread), exceptions rethrown; all_pairs_nearest's answers the same on one
+// thread and on four.
+void test_parallel() {
+  const gisym::ThreadLimit three(3);
+  std::vector<int> visits(1000, 0);
+  std::set<std::thread::id> ids;
+  std::mutex mutex;
+  int nested_limit = 0;
+  gisym::parallel_for(1000, 10, [&](long begin, long end) {
+    for (long i = begin; i < end; ++i) ++visits[static_cast<size_t>(i)];
+    const std::lock_guard<std::mutex> lock(mutex);
+    ids.insert(std::this_thread::get_id());
+    nested_limit = std::max(nested_limit, gisym::thread_limit());
+  });
+  const bool once = std::all_of(visits.begin(), visits.end(), [](int v) { return v == 1; });
+  check(once && ids.size() == 3 && nested_limit == 1,
+        "parallel_for: 1000 indices once each on " + std::to_string(ids.size()) + " threads (limit 3), nested limit " +
+            std::to_string(nested_limit));
+  std::vector<int> done(57, 0);
+  gisym::parallel_tasks(57, [&](long i) { done[static_cast<size_t>(i)] += 1; });
+  bool thrown = false;
+  try {
+    gisym::parallel_for(100, 1, [](long begin, long) {
+      if (begin > 0) throw std::runtime_error("range " + std::to_string(begin));
+    });
+  } catch (const std::runtime_error&) {
+    thrown = true;
+  }
+  check(std::all_of(done.begin(), done.end(), [](int v) { return v == 1; }) && thrown,
+        "parallel_tasks: 57 tasks once each; an exception in another thread's range is rethrown");
+
+  gisym::RowMatrix points = gisym::RowMatrix::Random(1500, 20), queries = gisym::RowMatrix::Random(700, 20);
+  Eigen::VectorXi serial_index, parallel_index;
+  Eigen::VectorXd serial_d2, parallel_d2;
+  {
+    const gisym::ThreadLimit one(1);
+    gisym::all_pairs_nearest(queries, points, serial_index, serial_d2);
+  }
+  {
+    const gisym::ThreadLimit four(4);
+    gisym::all_pairs_nearest(queries, points, parallel_index, parallel_d2);
+  }
+  check(serial_index == parallel_index && serial_d2 == parallel_d2,
+        "all-pairs nearest: 700 queries among 1500 points, the same answers on 1 thread and on 4");
+}
+
 int main() {
+  test_parallel();
   test_non_repeated();
   test_signature();
   test_negative_eigenfunctions();

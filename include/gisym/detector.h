@@ -117,6 +117,10 @@ struct DetectOptions {
   // Refuse, before the big allocations, a mesh whose estimated peak memory (estimate_memory())
   // exceeds this many bytes. The default depends on the machine: 80% of its physical memory.
   std::uint64_t max_memory = default_memory_limit();
+  // The most threads of the parallel stages (parallel_for: the nearest-neighbour searches of the
+  // detection, the descents of the maps); 0: one per core of this machine. The results do not
+  // depend on it.
+  int threads = 0;
   // Debugging: write K and M (of the mesh solved on, scaled to area 1) to this directory as Matrix Market files
   // K.mtx and M.mtx (empty: not written), so that other eigensolvers can be run on the very same matrices.
   std::string export_matrices;
@@ -145,6 +149,7 @@ struct DetectReport {
   int used_vertices = 0;            // vertices in the processed component
   int solved_vertices = 0;          // ... and in the mesh solved on: its simplification (solve_vertices), or itself
   bool used_largest_component = false;
+  int threads = 1;                  // the threads the parallel stages could use (DetectOptions::threads resolved)
   Eigen::VectorXd eigenvalues;      // of the area-1 mesh, ascending, the constant one first
   MemoryEstimate memory;
   SpectrumInfo spectrum;

@@ -1,0 +1,60 @@
+#include "gisym/parallel.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+#include <vector>
+
+namespace gisym {
+namespace {
+thread_local int current_limit = 0;
+}
+
+int thread_limit() {
+  if (current_limit > 0) return current_limit;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+ThreadLimit::ThreadLimit(int threads) : previous_(current_limit) { current_limit = std::max(threads, 0); }
+ThreadLimit::~ThreadLimit() { current_limit = previous_; }
+
+void parallel_for(long count, long min_count, const std::function<void(long, long)>& body) {
+  if (count <= 0) return;
+  const long threads = std::max(1L, std::min<long>(thread_limit(), count / std::max(min_count, 1L)));
+  if (threads == 1) return body(0, count);
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
+  const auto range = [&](long t) {
+    try {
+      const ThreadLimit serial(1);  // parallel_for within body: on its thread
+      body(count * t / threads, count * (t + 1) / threads);
+    } catch (...) {
+      errors[static_cast<size_t>(t)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> others;
+  for (long t = 1; t < threads; ++t) others.emplace_back(range, t);
+  range(0);
+  for (auto& t : others) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+void parallel_tasks(long count, const std::function<void(long)>& task) {
+  if (count <= 0) return;
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(count));
+  std::atomic<long> next{0};
+  parallel_for(std::min<long>(thread_limit(), count), 1, [&](long, long) {
+    for (long i = next++; i < count; i = next++) {
+      try {
+        task(i);
+      } catch (...) {
+        errors[static_cast<size_t>(i)] = std::current_exception();
+      }
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace gisym
