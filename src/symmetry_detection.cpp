@@ -503,10 +503,10 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     refinements.clear();
     if (refining) {
       const std::vector<Candidate> list = pool_list();
-      std::vector<Candidate> best;
+      std::vector<Candidate> distinct_best;
       for (const int k : distinct(list, options.refine_candidates, [](const Candidate&) { return true; }))
-        best.push_back(list[static_cast<size_t>(k)]);
-      refine(best, refinement);
+        distinct_best.push_back(list[static_cast<size_t>(k)]);
+      refine(distinct_best, refinement);
     }
     const std::vector<Candidate> list = current();
     std::vector<SignSequence> good;
