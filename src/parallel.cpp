@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -32,9 +33,17 @@ void parallel_for(long count, long min_count, const std::function<void(long, lon
       errors[static_cast<size_t>(t)] = std::current_exception();
     }
   };
+  // A thread that cannot be started (std::system_error) leaves its range, and the later ones,
+  // to the calling thread: joinable threads must not be left behind by an exception.
   std::vector<std::thread> others;
-  for (long t = 1; t < threads; ++t) others.emplace_back(range, t);
+  others.reserve(static_cast<size_t>(threads - 1));
+  long started = 1;
+  try {
+    for (; started < threads; ++started) others.emplace_back(range, started);
+  } catch (const std::system_error&) {
+  }
   range(0);
+  for (long t = started; t < threads; ++t) range(t);
   for (auto& t : others) t.join();
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);

@@ -1,5 +1,6 @@
 // Work split across threads. Each parallel stage (the all-pairs nearest-neighbour searches, the
-// descents of the maps along the edges) hands contiguous ranges of its items to parallel_for;
+// descents of the maps along the edges, the sparse products of LOBPCG) hands contiguous ranges of
+// its items to parallel_for, and the detection its candidates' refinements to parallel_tasks;
 // every item is computed exactly as on one thread, so the results do not depend on the threads.
 #pragma once
 
