@@ -329,6 +329,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
       rounds.step = o.final_step;
       rounds.samples = o.final_samples;
       rounds.projection = o.final_projection;
+      rounds.epsilon = o.detection.refinement.epsilon;
       if (c.collapse_stopped) rounds.collapse_stop = o.detection.rescue_collapse_stop;
       local = refine_symmetry_map(final_basis, A, geodesic.graph(), local, rounds, {&orientation, c.orientation});
     }

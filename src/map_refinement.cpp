@@ -111,7 +111,7 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
   std::iota(all.begin(), all.end(), 0);
   const RowMatrix rows = basis_rows(basis, all, K, nullptr, orientation);
   std::unique_ptr<NearestNeighbors> tree;
-  if (!initial) tree = std::make_unique<NearestNeighbors>(basis_rows(basis, starts, K, nullptr, orientation));
+  if (!starts.empty()) tree = std::make_unique<NearestNeighbors>(basis_rows(basis, starts, K, nullptr, orientation));
   Eigen::VectorXi image(n);
   constexpr Eigen::Index block = 1 << 16;  // queries at a time, so that they are never all held
   // Descents from this many of the nearest starts, the best kept. On SHREC'10's 60k-vertex
@@ -125,12 +125,17 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
     const RowMatrix queries = basis_rows(basis, block_vertices, K, &C, orientation);
     // The queries' descents, shared among the threads: each reads the tree and the graph only.
     parallel_for(count, 2048, [&](long begin, long end) {
-      Eigen::MatrixXi from;  // the vertices each query descends from
+      Eigen::MatrixXi from, nearest;  // the vertices each query descends from
+      if (tree) {
+        tree->nearest(queries.middleRows(begin, end - begin), descents, nearest, epsilon);
+        nearest = nearest.unaryExpr([&](int k) { return starts[static_cast<size_t>(k)]; });
+      }
       if (initial) {
-        from = initial->segment(first + begin, end - begin);
+        from.resize(end - begin, 1 + nearest.cols());
+        from.col(0) = initial->segment(first + begin, end - begin);
+        if (nearest.cols() > 0) from.rightCols(nearest.cols()) = nearest;
       } else {
-        tree->nearest(queries.middleRows(begin, end - begin), descents, from, epsilon);
-        from = from.unaryExpr([&](int k) { return starts[static_cast<size_t>(k)]; });
+        from = std::move(nearest);
       }
       for (Eigen::Index r = begin; r < end; ++r) {
         int image_r = -1;
@@ -172,8 +177,8 @@ Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::V
   const std::vector<int> on = sample_vertices(static_cast<int>(basis.rows()), options.samples);
   Eigen::VectorXi image(static_cast<Eigen::Index>(on.size()));
   for (size_t r = 0; r < on.size(); ++r) image[static_cast<Eigen::Index>(r)] = map[on[r]];
-  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options, orientation).C, graph, {}, 0,
-                                 orientation, &map);
+  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options, orientation).C, graph, on,
+                                 options.epsilon, orientation, &map);
 }
 
 }  // namespace gisym

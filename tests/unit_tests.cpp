@@ -337,6 +337,22 @@ void test_correspondence_search() {
   for (Eigen::Index v = 0; v < image.size(); ++v) fixed += image[v] == v;
   check(fixed == image.size(), "correspondences: under C = I, " + std::to_string(fixed) + " of " +
                                    std::to_string(image.size()) + " vertices reach themselves from a tenth of them");
+
+  // With an initial map that sends every vertex to the one whose first eigenfunction is largest
+  // (an end of the ellipsoid), the descents from it alone stop in local minima; with the starts
+  // too, every vertex again reaches itself.
+  Eigen::Index end = 0;
+  basis.col(1).maxCoeff(&end);
+  const Eigen::VectorXi far = Eigen::VectorXi::Constant(V.rows(), static_cast<int>(end));
+  const gisym::EdgeGraph graph(V, F);
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(30, 30);
+  const Eigen::VectorXi alone = gisym::map_from_functional_map(basis, I, graph, {}, 0, {}, &far);
+  const Eigen::VectorXi both = gisym::map_from_functional_map(basis, I, graph, starts, 0.5, {}, &far);
+  int stuck = 0, reached = 0;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) stuck += alone[v] != v, reached += both[v] == v;
+  check(stuck > 0 && reached == V.rows(), "correspondences from an initial map: " + std::to_string(stuck) +
+                                              " vertices stuck descending from it alone, " + std::to_string(reached) +
+                                              " of " + std::to_string(V.rows()) + " reach themselves with the starts");
 }
 
 // simplify_mesh and mesh_transfer on the area-1 ellipsoid (2562 vertices) simplified to 800:
