@@ -329,7 +329,6 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
       rounds.step = o.final_step;
       rounds.samples = o.final_samples;
       rounds.projection = o.final_projection;
-      rounds.epsilon = o.detection.refinement.epsilon;
       if (c.collapse_stopped) rounds.collapse_stop = o.detection.rescue_collapse_stop;
       local = refine_symmetry_map(final_basis, A, geodesic.graph(), local, rounds, {&orientation, c.orientation});
     }
@@ -343,7 +342,8 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
         whole.first = static_cast<int>(end_basis.cols());
         whole.projection = o.final_projection;
         const Eigen::MatrixXd C = refine_map_on(end_basis, A, every_vertex, local, whole).C;
-        full = map_from_functional_map(full_basis, C, *full_graph, {}, 0, {&full_orientation, c.orientation}, &full);
+        const Eigen::MatrixXi from = full;
+        full = map_from_functional_map(full_basis, C, *full_graph, {}, 0, {&full_orientation, c.orientation}, &from);
       }
       local = std::move(full);
     }

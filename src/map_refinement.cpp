@@ -62,15 +62,22 @@ RowMatrix basis_rows(const Eigen::MatrixXd& basis, const std::vector<int>& verti
   return rows;
 }
 
-// map_among with the first k basis functions (all_pairs_nearest).
+// For each vertex of `from`, the vertex of `among` whose first k basis values are nearest to
+// its own times C (all_pairs_nearest: exact).
+Eigen::VectorXi nearest_images(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& from,
+                               const std::vector<int>& among, int k, const Orientation& orientation) {
+  Eigen::VectorXi nearest, image(static_cast<Eigen::Index>(from.size()));
+  Eigen::VectorXd squared_distance;
+  all_pairs_nearest(basis_rows(basis, from, k, &C, orientation), basis_rows(basis, among, k, nullptr, orientation),
+                    nearest, squared_distance);
+  for (Eigen::Index r = 0; r < image.size(); ++r) image[r] = among[static_cast<size_t>(nearest[r])];
+  return image;
+}
+
+// map_among with the first k basis functions.
 Eigen::VectorXi sample_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on, int k,
                            const Orientation& orientation) {
-  Eigen::VectorXi nearest, image(static_cast<Eigen::Index>(on.size()));
-  Eigen::VectorXd squared_distance;
-  all_pairs_nearest(basis_rows(basis, on, k, &C, orientation), basis_rows(basis, on, k, nullptr, orientation), nearest,
-                    squared_distance);
-  for (Eigen::Index r = 0; r < image.size(); ++r) image[r] = on[static_cast<size_t>(nearest[r])];
-  return image;
+  return nearest_images(basis, C, on, on, k, orientation);
 }
 
 }  // namespace
@@ -104,14 +111,14 @@ Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C
 
 Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const EdgeGraph& graph,
                                         const std::vector<int>& starts, double epsilon, const Orientation& orientation,
-                                        const Eigen::VectorXi* initial) {
+                                        const Eigen::MatrixXi* initial) {
   const Eigen::Index n = basis.rows();
   const int K = static_cast<int>(basis.cols());
   std::vector<int> all(static_cast<size_t>(n));
   std::iota(all.begin(), all.end(), 0);
   const RowMatrix rows = basis_rows(basis, all, K, nullptr, orientation);
   std::unique_ptr<NearestNeighbors> tree;
-  if (!starts.empty()) tree = std::make_unique<NearestNeighbors>(basis_rows(basis, starts, K, nullptr, orientation));
+  if (!initial) tree = std::make_unique<NearestNeighbors>(basis_rows(basis, starts, K, nullptr, orientation));
   Eigen::VectorXi image(n);
   constexpr Eigen::Index block = 1 << 16;  // queries at a time, so that they are never all held
   // Descents from this many of the nearest starts, the best kept. On SHREC'10's 60k-vertex
@@ -125,17 +132,12 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
     const RowMatrix queries = basis_rows(basis, block_vertices, K, &C, orientation);
     // The queries' descents, shared among the threads: each reads the tree and the graph only.
     parallel_for(count, 2048, [&](long begin, long end) {
-      Eigen::MatrixXi from, nearest;  // the vertices each query descends from
-      if (tree) {
-        tree->nearest(queries.middleRows(begin, end - begin), descents, nearest, epsilon);
-        nearest = nearest.unaryExpr([&](int k) { return starts[static_cast<size_t>(k)]; });
-      }
+      Eigen::MatrixXi from;  // the vertices each query descends from
       if (initial) {
-        from.resize(end - begin, 1 + nearest.cols());
-        from.col(0) = initial->segment(first + begin, end - begin);
-        if (nearest.cols() > 0) from.rightCols(nearest.cols()) = nearest;
+        from = initial->middleRows(first + begin, end - begin);
       } else {
-        from = std::move(nearest);
+        tree->nearest(queries.middleRows(begin, end - begin), descents, from, epsilon);
+        from = from.unaryExpr([&](int k) { return starts[static_cast<size_t>(k)]; });
       }
       for (Eigen::Index r = begin; r < end; ++r) {
         int image_r = -1;
@@ -177,8 +179,13 @@ Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::V
   const std::vector<int> on = sample_vertices(static_cast<int>(basis.rows()), options.samples);
   Eigen::VectorXi image(static_cast<Eigen::Index>(on.size()));
   for (size_t r = 0; r < on.size(); ++r) image[static_cast<Eigen::Index>(r)] = map[on[r]];
-  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options, orientation).C, graph, on,
-                                 options.epsilon, orientation, &map);
+  const Eigen::MatrixXd C = refine_map_on(basis, A, on, image, options, orientation).C;
+  std::vector<int> all(static_cast<size_t>(basis.rows()));
+  std::iota(all.begin(), all.end(), 0);
+  Eigen::MatrixXi from(basis.rows(), 2);
+  from.col(0) = map;
+  from.col(1) = nearest_images(basis, C, all, on, static_cast<int>(C.cols()), orientation);
+  return map_from_functional_map(basis, C, graph, {}, 0, orientation, &from);
 }
 
 }  // namespace gisym

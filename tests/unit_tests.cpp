@@ -338,21 +338,30 @@ void test_correspondence_search() {
   check(fixed == image.size(), "correspondences: under C = I, " + std::to_string(fixed) + " of " +
                                    std::to_string(image.size()) + " vertices reach themselves from a tenth of them");
 
-  // With an initial map that sends every vertex to the one whose first eigenfunction is largest
-  // (an end of the ellipsoid), the descents from it alone stop in local minima; with the starts
-  // too, every vertex again reaches itself.
-  Eigen::Index end = 0;
-  basis.col(1).maxCoeff(&end);
-  const Eigen::VectorXi far = Eigen::VectorXi::Constant(V.rows(), static_cast<int>(end));
+  // refine_symmetry_map from the identity with a tenth of the vertices, those at one end of the
+  // ellipsoid (the largest first eigenfunction), sent to the vertex at the other end: descending
+  // from that vertex alone, those stop in local minima; from the sample nearest to their image
+  // too, every vertex reaches itself.
   const gisym::EdgeGraph graph(V, F);
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(30, 30);
-  const Eigen::VectorXi alone = gisym::map_from_functional_map(basis, I, graph, {}, 0, {}, &far);
-  const Eigen::VectorXi both = gisym::map_from_functional_map(basis, I, graph, starts, 0.5, {}, &far);
+  Eigen::Index other_end = 0;
+  basis.col(1).minCoeff(&other_end);
+  const double tenth = basis.col(1).maxCoeff() - 0.1 * (basis.col(1).maxCoeff() - basis.col(1).minCoeff());
+  Eigen::VectorXi wrong = Eigen::VectorXi::LinSpaced(V.rows(), 0, static_cast<int>(V.rows()) - 1);
+  int moved = 0;
+  for (Eigen::Index v = 0; v < V.rows(); ++v)
+    if (basis(v, 1) > tenth) wrong[v] = static_cast<int>(other_end), ++moved;
+  const Eigen::MatrixXi from_wrong = wrong;
+  const Eigen::VectorXi alone =
+      gisym::map_from_functional_map(basis, Eigen::MatrixXd::Identity(30, 30), graph, {}, 0, {}, &from_wrong);
+  gisym::MapRefinementOptions rounds;
+  rounds.samples = 500;
+  const Eigen::VectorXi refined = gisym::refine_symmetry_map(basis, A, graph, wrong, rounds);
   int stuck = 0, reached = 0;
-  for (Eigen::Index v = 0; v < V.rows(); ++v) stuck += alone[v] != v, reached += both[v] == v;
-  check(stuck > 0 && reached == V.rows(), "correspondences from an initial map: " + std::to_string(stuck) +
-                                              " vertices stuck descending from it alone, " + std::to_string(reached) +
-                                              " of " + std::to_string(V.rows()) + " reach themselves with the starts");
+  for (Eigen::Index v = 0; v < V.rows(); ++v) stuck += alone[v] != v, reached += refined[v] == v;
+  check(stuck > 0 && reached == V.rows(),
+        "refined map: of " + std::to_string(moved) + " vertices sent to the far end, " + std::to_string(stuck) +
+            " stay stuck descending from there alone; " + std::to_string(reached) + " of " +
+            std::to_string(V.rows()) + " reach themselves from the nearest sample too");
 }
 
 // simplify_mesh and mesh_transfer on the area-1 ellipsoid (2562 vertices) simplified to 800:

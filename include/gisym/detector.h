@@ -97,9 +97,9 @@ struct DetectOptions {
   // Laplacian (the constant one included; at most refine_basis: not refined further): ZoomOut
   // rounds from refine_basis up, final_step functions at a time, on final_samples evenly strided
   // vertices; then each vertex's image by descent along the edges from its image in the smaller
-  // basis and from its nearest samples (refine_symmetry_map(); the samples: pairs within 0.05
-  // sqrt(area) 89.9 -> 90.7% on TOSCA-5k, 90.5 -> 90.9% on FAUST-5k, Belkin-Sun-Wang). The
-  // symmetries found, and their order, do not change. On 28
+  // basis and from the sample nearest to its image (refine_symmetry_map(); descending from that
+  // sample too put 89.9 -> 90.7% of the pairs within 0.05 sqrt(area) on TOSCA-5k and 90.5 ->
+  // 90.9% on FAUST-5k, Belkin-Sun-Wang). The symmetries found, and their order, do not change. On 28
   // meshes of ../shared/data (FAUST-5k, TOSCA-5k, SCAPE; Belkin-Sun-Wang) 100 put 1.3-3.8% more
   // ground-truth pairs within 0.05 sqrt(area) than 60 (the whole benchmark: 2.3% more under
   // either Laplacian); it costs 40 more eigenpairs.

@@ -83,18 +83,18 @@ Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C
 // subsample, the exact nearest for 97% of the vertices on a 60k-vertex mesh, at a cost that
 // grows with #V (a kd-tree among all vertices in dozens of dimensions grew 40x from 160k to
 // 1.28M vertices). With `orientation`, the orientation features are compared too. With
-// `initial` (#V), each vertex v also descends from initial[v] (for a C close to that of a known
-// good map), and from it alone when `starts` is empty (then epsilon is not used).
+// `initial` (#V x m), each vertex v descends from the m vertices of row v alone, and `starts` and
+// epsilon are not used: for a C close to that of a known good map.
 Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const EdgeGraph& graph,
                                         const std::vector<int>& starts, double epsilon, const Orientation& orientation = {},
-                                        const Eigen::VectorXi* initial = nullptr);
+                                        const Eigen::MatrixXi* initial = nullptr);
 
 // A good self-map `map` (#V; map[v] = T(v)) of the mesh whose edges are `graph`, refined in a
 // larger basis: the ZoomOut rounds (refine_map_on) on options.samples evenly strided vertices
 // from the first options.first functions of `basis` up to all of them, then every vertex's image
-// under the last round's C by descent from map[v] and from its 4 nearest samples (kd-tree,
-// options.epsilon): from map[v] alone, a vertex whose old image lay in the wrong part stayed in
-// the local minimum there (a cat's tail sent to its ears). Returns the refined map (#V).
+// under the last round's C by descent from map[v] and from the sample nearest to that image (an
+// exact search): from map[v] alone, a vertex whose old image lay in the wrong part stayed in the
+// local minimum there (a cat's tail sent to its ears). Returns the refined map (#V).
 Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const EdgeGraph& graph,
                                     const Eigen::VectorXi& map, const MapRefinementOptions& options = {},
                                     const Orientation& orientation = {});
