@@ -180,11 +180,16 @@ Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::V
   Eigen::VectorXi image(static_cast<Eigen::Index>(on.size()));
   for (size_t r = 0; r < on.size(); ++r) image[static_cast<Eigen::Index>(r)] = map[on[r]];
   const Eigen::MatrixXd C = refine_map_on(basis, A, on, image, options, orientation).C;
-  std::vector<int> all(static_cast<size_t>(basis.rows()));
-  std::iota(all.begin(), all.end(), 0);
-  Eigen::MatrixXi from(basis.rows(), 2);
+  const Eigen::Index n = basis.rows();
+  Eigen::MatrixXi from(n, 2);
   from.col(0) = map;
-  from.col(1) = nearest_images(basis, C, all, on, static_cast<int>(C.cols()), orientation);
+  constexpr Eigen::Index block = 1 << 16;  // vertices at a time, so that their rows are never all held
+  for (Eigen::Index first = 0; first < n; first += block) {
+    std::vector<int> vertices(static_cast<size_t>(std::min(block, n - first)));
+    std::iota(vertices.begin(), vertices.end(), static_cast<int>(first));
+    from.col(1).segment(first, static_cast<Eigen::Index>(vertices.size())) =
+        nearest_images(basis, C, vertices, on, static_cast<int>(C.cols()), orientation);
+  }
   return map_from_functional_map(basis, C, graph, {}, 0, orientation, &from);
 }
 
