@@ -181,8 +181,9 @@ Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::V
   for (size_t r = 0; r < on.size(); ++r) image[static_cast<Eigen::Index>(r)] = map[on[r]];
   const Eigen::MatrixXd C = refine_map_on(basis, A, on, image, options, orientation).C;
   const Eigen::Index n = basis.rows();
-  Eigen::MatrixXi from(n, 2);
-  from.col(0) = map;
+  Eigen::MatrixXi from = map;
+  if (options.collapse_stop > 0) return map_from_functional_map(basis, C, graph, {}, 0, orientation, &from);
+  from.conservativeResize(n, 2);
   constexpr Eigen::Index block = 1 << 16;  // vertices at a time, so that their rows are never all held
   for (Eigen::Index first = 0; first < n; first += block) {
     std::vector<int> vertices(static_cast<size_t>(std::min(block, n - first)));
