@@ -342,8 +342,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
         whole.first = static_cast<int>(end_basis.cols());
         whole.projection = o.final_projection;
         const Eigen::MatrixXd C = refine_map_on(end_basis, A, every_vertex, local, whole).C;
-        const Eigen::MatrixXi from = full;
-        full = map_from_functional_map(full_basis, C, *full_graph, {}, 0, {&full_orientation, c.orientation}, &from);
+        full = map_from_functional_map(full_basis, C, *full_graph, {}, 0, {&full_orientation, c.orientation}, &full);
       }
       local = std::move(full);
     }

@@ -62,22 +62,15 @@ RowMatrix basis_rows(const Eigen::MatrixXd& basis, const std::vector<int>& verti
   return rows;
 }
 
-// For each vertex of `from`, the vertex of `among` whose first k basis values are nearest to
-// its own times C (all_pairs_nearest: exact).
-Eigen::VectorXi nearest_images(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& from,
-                               const std::vector<int>& among, int k, const Orientation& orientation) {
-  Eigen::VectorXi nearest, image(static_cast<Eigen::Index>(from.size()));
-  Eigen::VectorXd squared_distance;
-  all_pairs_nearest(basis_rows(basis, from, k, &C, orientation), basis_rows(basis, among, k, nullptr, orientation),
-                    nearest, squared_distance);
-  for (Eigen::Index r = 0; r < image.size(); ++r) image[r] = among[static_cast<size_t>(nearest[r])];
-  return image;
-}
-
-// map_among with the first k basis functions.
+// map_among with the first k basis functions (all_pairs_nearest).
 Eigen::VectorXi sample_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const std::vector<int>& on, int k,
                            const Orientation& orientation) {
-  return nearest_images(basis, C, on, on, k, orientation);
+  Eigen::VectorXi nearest, image(static_cast<Eigen::Index>(on.size()));
+  Eigen::VectorXd squared_distance;
+  all_pairs_nearest(basis_rows(basis, on, k, &C, orientation), basis_rows(basis, on, k, nullptr, orientation), nearest,
+                    squared_distance);
+  for (Eigen::Index r = 0; r < image.size(); ++r) image[r] = on[static_cast<size_t>(nearest[r])];
+  return image;
 }
 
 }  // namespace
@@ -111,14 +104,16 @@ Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C
 
 Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const EdgeGraph& graph,
                                         const std::vector<int>& starts, double epsilon, const Orientation& orientation,
-                                        const Eigen::MatrixXi* initial) {
+                                        const Eigen::VectorXi* initial) {
   const Eigen::Index n = basis.rows();
   const int K = static_cast<int>(basis.cols());
   std::vector<int> all(static_cast<size_t>(n));
   std::iota(all.begin(), all.end(), 0);
   const RowMatrix rows = basis_rows(basis, all, K, nullptr, orientation);
   std::unique_ptr<NearestNeighbors> tree;
+  RowMatrix start_rows;
   if (!initial) tree = std::make_unique<NearestNeighbors>(basis_rows(basis, starts, K, nullptr, orientation));
+  else if (!starts.empty()) start_rows = basis_rows(basis, starts, K, nullptr, orientation);
   Eigen::VectorXi image(n);
   constexpr Eigen::Index block = 1 << 16;  // queries at a time, so that they are never all held
   // Descents from this many of the nearest starts, the best kept. On SHREC'10's 60k-vertex
@@ -130,11 +125,19 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
     std::vector<int> block_vertices(static_cast<size_t>(count));
     std::iota(block_vertices.begin(), block_vertices.end(), static_cast<int>(first));
     const RowMatrix queries = basis_rows(basis, block_vertices, K, &C, orientation);
+    Eigen::VectorXi nearest_start;  // with `initial` and `starts`: the start nearest to each query
+    if (start_rows.rows() > 0) {
+      Eigen::VectorXd squared_distance;
+      all_pairs_nearest(queries, start_rows, nearest_start, squared_distance);
+    }
     // The queries' descents, shared among the threads: each reads the tree and the graph only.
     parallel_for(count, 2048, [&](long begin, long end) {
       Eigen::MatrixXi from;  // the vertices each query descends from
       if (initial) {
-        from = initial->middleRows(first + begin, end - begin);
+        from.resize(end - begin, nearest_start.size() > 0 ? 2 : 1);
+        from.col(0) = initial->segment(first + begin, end - begin);
+        if (nearest_start.size() > 0)
+          from.col(1) = nearest_start.segment(begin, end - begin).unaryExpr([&](int k) { return starts[static_cast<size_t>(k)]; });
       } else {
         tree->nearest(queries.middleRows(begin, end - begin), descents, from, epsilon);
         from = from.unaryExpr([&](int k) { return starts[static_cast<size_t>(k)]; });
@@ -179,19 +182,9 @@ Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::V
   const std::vector<int> on = sample_vertices(static_cast<int>(basis.rows()), options.samples);
   Eigen::VectorXi image(static_cast<Eigen::Index>(on.size()));
   for (size_t r = 0; r < on.size(); ++r) image[static_cast<Eigen::Index>(r)] = map[on[r]];
-  const Eigen::MatrixXd C = refine_map_on(basis, A, on, image, options, orientation).C;
-  const Eigen::Index n = basis.rows();
-  Eigen::MatrixXi from = map;
-  if (options.collapse_stop > 0) return map_from_functional_map(basis, C, graph, {}, 0, orientation, &from);
-  from.conservativeResize(n, 2);
-  constexpr Eigen::Index block = 1 << 16;  // vertices at a time, so that their rows are never all held
-  for (Eigen::Index first = 0; first < n; first += block) {
-    std::vector<int> vertices(static_cast<size_t>(std::min(block, n - first)));
-    std::iota(vertices.begin(), vertices.end(), static_cast<int>(first));
-    from.col(1).segment(first, static_cast<Eigen::Index>(vertices.size())) =
-        nearest_images(basis, C, vertices, on, static_cast<int>(C.cols()), orientation);
-  }
-  return map_from_functional_map(basis, C, graph, {}, 0, orientation, &from);
+  // A C stopped before the map collapses (options.collapse_stop) is trusted only near that map.
+  return map_from_functional_map(basis, refine_map_on(basis, A, on, image, options, orientation).C, graph,
+                                 options.collapse_stop > 0 ? std::vector<int>{} : on, 0, orientation, &map);
 }
 
 }  // namespace gisym

@@ -350,9 +350,8 @@ void test_correspondence_search() {
   int moved = 0;
   for (Eigen::Index v = 0; v < V.rows(); ++v)
     if (basis(v, 1) > tenth) wrong[v] = static_cast<int>(other_end), ++moved;
-  const Eigen::MatrixXi from_wrong = wrong;
   const Eigen::VectorXi alone =
-      gisym::map_from_functional_map(basis, Eigen::MatrixXd::Identity(30, 30), graph, {}, 0, {}, &from_wrong);
+      gisym::map_from_functional_map(basis, Eigen::MatrixXd::Identity(30, 30), graph, {}, 0, {}, &wrong);
   gisym::MapRefinementOptions rounds;
   rounds.samples = 500;
   const Eigen::VectorXi refined = gisym::refine_symmetry_map(basis, A, graph, wrong, rounds);

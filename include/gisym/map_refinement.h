@@ -83,11 +83,12 @@ Eigen::VectorXi map_among(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C
 // subsample, the exact nearest for 97% of the vertices on a 60k-vertex mesh, at a cost that
 // grows with #V (a kd-tree among all vertices in dozens of dimensions grew 40x from 160k to
 // 1.28M vertices). With `orientation`, the orientation features are compared too. With
-// `initial` (#V x m), each vertex v descends from the m vertices of row v alone, and `starts` and
-// epsilon are not used: for a C close to that of a known good map.
+// `initial` (#V), for a C close to that of a known good map, each vertex v descends from
+// initial[v] and, when `starts` is not empty, from the start nearest to v's image (an exact
+// search; epsilon is not used).
 Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& C, const EdgeGraph& graph,
                                         const std::vector<int>& starts, double epsilon, const Orientation& orientation = {},
-                                        const Eigen::MatrixXi* initial = nullptr);
+                                        const Eigen::VectorXi* initial = nullptr);
 
 // A good self-map `map` (#V; map[v] = T(v)) of the mesh whose edges are `graph`, refined in a
 // larger basis: the ZoomOut rounds (refine_map_on) on options.samples evenly strided vertices
