@@ -19,7 +19,8 @@ struct MapRefinementOptions {
   // fix the map's coarse structure from a rough start; from 10, maps that fix a quarter of the
   // vertices collapsed to the identity on TOSCA's cats) ...
   int first = 4;
-  // ... by this many per round, up to every column of the basis.
+  // ... by this many per round, up to every column of the basis (8 took 15% off a 5k mesh's
+  // detect, but lost TOSCA-5k pairs within 0.05 sqrt(area): 90.7 -> 88.8% under Belkin-Sun-Wang).
   int step = 5;
   // The rounds run on this many (evenly strided) vertices; only the last one maps every vertex.
   int samples = 2000;
