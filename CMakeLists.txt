@@ -9,20 +9,34 @@ endif()
 
 option(GISYM_BUILD_TESTS "Build the C++ unit tests" ON)
 option(GISYM_FUZZ "Build the libFuzzer target gisym_fuzz_read_mesh (needs clang; scripts/fuzz)" OFF)
-# Eigen's dense products (the preconditioned eigensolver's block operations) vectorise only for
-# the instruction set compiled for: -march=native made them about 2.4x faster on the benchmark
-# machine. Turn off for a binary that must run on other CPUs.
-# The flag is part of gisym's interface: Eigen objects cross it, and Eigen's allocation alignment
-# follows the instruction set, so every user of the library must be compiled with it too.
-option(GISYM_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
-set(GISYM_ARCH_FLAGS "")
-if(GISYM_NATIVE)
-  include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag(-march=native GISYM_HAS_MARCH_NATIVE)
-  if(GISYM_HAS_MARCH_NATIVE)
-    set(GISYM_ARCH_FLAGS -march=native)
+# The instruction set, one fixed target for every machine: the same instructions give the same
+# floating-point results on every CPU that runs them, so the maps do not depend on the CPU
+# (docs/development.md, "Reproducibility"; the cost of each target: benchmarks/cross_target.md).
+# x86-64-v3 (AVX2 and FMA: Intel since 2013's Haswell, AMD since 2015's Excavator) is the default;
+# x86-64-v2 runs on older CPUs; native is the building CPU's own, whose maps may differ from
+# other CPUs'. The flag is part of gisym's interface: Eigen objects cross it, and Eigen's
+# allocation alignment follows the instruction set, so every user of the library is compiled
+# with it too.
+set(GISYM_ARCH "x86-64-v3" CACHE STRING "Instruction set to compile for (-march): x86-64-v3, x86-64-v2 or native")
+set_property(CACHE GISYM_ARCH PROPERTY STRINGS x86-64-v3 x86-64-v2 native)
+if(NOT GISYM_ARCH MATCHES "^(x86-64-v3|x86-64-v2|native)$")
+  message(FATAL_ERROR "GISYM_ARCH must be x86-64-v3, x86-64-v2 or native (not '${GISYM_ARCH}')")
+endif()
+if(NOT GISYM_ARCH STREQUAL "native" AND NOT CMAKE_CROSSCOMPILING)
+  # A build for a target this CPU lacks would stop with an illegal instruction in every test.
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_QUIET ON)
+  check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"${GISYM_ARCH}\") ? 0 : 1; }" GISYM_CPU_RUNS_${GISYM_ARCH})
+  if(NOT GISYM_CPU_RUNS_${GISYM_ARCH})
+    message(FATAL_ERROR "This CPU cannot run code compiled for ${GISYM_ARCH}: configure with -DGISYM_ARCH=x86-64-v2 "
+                        "(its maps may differ from the default build's; README, Reproducibility)")
   endif()
 endif()
+# -march=native also tunes for the CPU; the fixed targets tune for none (generic), so that the
+# code generated is the same on every building machine. Eigen's fast float square root uses
+# the CPU's approximate reciprocal square root, which differs between vendors: off.
+set(GISYM_ARCH_FLAGS -march=${GISYM_ARCH})
+set(GISYM_ARCH_DEFINITIONS EIGEN_FAST_MATH=0)
 
 # Dependencies: all from Debian 12's packages (scripts/setup installs them). OpenMesh's config
 # files ask for a policy version older than CMake 4 still supports; give them the oldest it does
@@ -56,6 +70,7 @@ add_library(gisym SHARED
   src/laplace_spectrum.cpp
   src/refine_spectrum.cpp
   src/restricted_signature.cpp
+  src/fixed_blocking.cpp
   src/parallel.cpp
   src/nearest_neighbors.cpp
   src/sign_sequence.cpp
@@ -83,14 +98,15 @@ target_link_libraries(gisym
   PUBLIC Eigen3::Eigen
   PRIVATE Spectra::Spectra OpenMeshCore CGAL::CGAL CGAL::Eigen3_support
           gisym_flann_headers gisym_cholmod Threads::Threads)
-target_compile_definitions(gisym PRIVATE GISYM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(gisym PRIVATE GISYM_VERSION="${PROJECT_VERSION}" GISYM_ARCH="${GISYM_ARCH}")
 target_compile_options(gisym PUBLIC ${GISYM_ARCH_FLAGS})
+target_compile_definitions(gisym PUBLIC ${GISYM_ARCH_DEFINITIONS})
 set_target_properties(gisym PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(gisym_cli src/cli/main.cpp)
 set_target_properties(gisym_cli PROPERTIES OUTPUT_NAME gisym)
 target_link_libraries(gisym_cli PRIVATE gisym)
-target_compile_definitions(gisym_cli PRIVATE GISYM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(gisym_cli PRIVATE GISYM_VERSION="${PROJECT_VERSION}" GISYM_ARCH="${GISYM_ARCH}")
 
 if(GISYM_BUILD_TESTS)
   enable_testing()

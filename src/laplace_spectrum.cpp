@@ -36,7 +36,9 @@ class ShiftInvertOperator {
 
  private:
   Eigen::VectorXd sqrt_mass_;
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver_;
+  // Simplicial: CHOLMOD's supernodal factorisation runs on the BLAS, whose kernels (OpenBLAS
+  // picks them per CPU) sum in other orders on other CPUs (docs/development.md, "Reproducibility").
+  Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver_;
 };
 
 }  // namespace

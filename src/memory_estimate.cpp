@@ -17,11 +17,11 @@ namespace gisym {
 
 namespace {
 
-// A shift-invert solve for `count` eigenpairs around a supernodal Cholesky factorisation of a
+// A shift-invert solve for `count` eigenpairs around a simplicial Cholesky factorisation of a
 // matrix of `nonzeros` (both triangles): the fill of nested dissection on a surface,
 // nnz(L) ~ 0.25 nnz(K) log2(pi n / row), and the bytes at its peak: the matrix and its shifted
 // copy (12 bytes a non-zero each), CHOLMOD's permuted lower triangle (6), the factor (8 bytes a
-// non-zero, a quarter more for the supernodes' padding), Spectra's Lanczos basis (ncv vectors)
+// non-zero and 4 for its row index), Spectra's Lanczos basis (ncv vectors)
 // and three copies of the eigenvectors.
 struct DirectSolve {
   double factor_nonzeros, bytes;
@@ -30,7 +30,7 @@ DirectSolve direct_solve(double n, double nonzeros, int count) {
   const double row = std::max(1.0, nonzeros / n);
   const double factor = std::min(n * (n + 1) / 2, 0.25 * nonzeros * std::max(1.0, std::log2(M_PI * n / row)));
   const double ncv = std::min(n, std::max(2.0 * count + 1, count + 20.0));
-  return {factor, 30 * nonzeros + 10 * factor + 8 * n * (ncv + 3.0 * count)};
+  return {factor, 30 * nonzeros + 12 * factor + 8 * n * (ncv + 3.0 * count)};
 }
 
 }  // namespace

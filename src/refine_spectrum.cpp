@@ -74,7 +74,7 @@ void refine_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd
   if (count < 1 || count > m) throw computation_error("eigensolve", "refine_spectrum needs at least count start vectors");
   Eigen::SparseMatrix<double> shifted = P;
   for (Eigen::Index i = 0; i < A.size(); ++i) shifted.coeffRef(i, i) -= shift * A[i];
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> preconditioner(shifted);
+  Eigen::CholmodSimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower> preconditioner(shifted);  // as laplace_spectrum's
   if (preconditioner.info() != Eigen::Success)
     throw computation_error("eigensolve", "the Cholesky factorisation of the preconditioner failed");
 

@@ -145,6 +145,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
   std::ostringstream j;
   j << "{\n  \"status\": \"ok\",\n";
   j << "  \"gisym_version\": " << quote(GISYM_VERSION) << ",\n";
+  j << "  \"instruction_set\": " << quote(GISYM_ARCH) << ",\n";
   j << "  \"message\": " << quote(r.symmetries.empty() ? "no good symmetry found (no candidate passes " + gates(r.detection) + ")"
                                                         : std::to_string(r.symmetries.size()) + " symmetr" +
                                                               (r.symmetries.size() == 1 ? "y" : "ies") + " found")

@@ -299,7 +299,7 @@ int main(int argc, char** argv) {
       return kExitOk;
     }
     if (args[0] == "--version") {
-      std::cout << "gisym " << GISYM_VERSION << "\n";
+      std::cout << "gisym " << GISYM_VERSION << " (compiled for " << GISYM_ARCH << ")\n";
       return kExitOk;
     }
     if (args[0] == "detect" || args[0] == "eval") {
