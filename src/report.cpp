@@ -54,6 +54,13 @@ std::string ints(const std::vector<int>& v) {
 
 std::string boolean(bool b) { return b ? "true" : "false"; }
 
+// A JSON object of named numbers, in their order.
+std::string object(const std::vector<std::pair<std::string, double>>& fields) {
+  std::string out = "{";
+  for (size_t k = 0; k < fields.size(); ++k) out += (k ? ", " : "") + quote(fields[k].first) + ": " + num(fields[k].second);
+  return out + "}";
+}
+
 // Candidate::orientation in words.
 std::string orientation_word(int sign) { return sign < 0 ? "reflection" : sign > 0 ? "rotation" : "not compared"; }
 
@@ -204,15 +211,10 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     return "{\"id\": " + std::to_string(id) + ", \"file\": " + quote(symmetry_file_name(id)) +
            ", \"candidate\": " + std::to_string(s.candidate) + ", \"sign_sequence\": " + quote(to_string(s.signs)) +
            ", \"energy\": " + num(s.energy) + ", \"score\": " + num(s.score) + ", \"consistency\": " + num(s.consistency) +
-           ", \"retention\": " + num(s.retention) + ", \"refined\": " + boolean(s.refined) + ", \"orientation\": " + quote(orientation_word(s.orientation)) + ", \"distortion\": " + num(s.distortion) + ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) + "}";
+           ", \"retention\": " + num(s.retention) + ", \"refined\": " + boolean(s.refined) + ", \"orientation\": " + quote(orientation_word(s.orientation)) + ", \"distortion\": " + num(s.distortion) + ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) +
+           ", \"margins\": " + object(r.detection.margins[id]) + "}";
   }) << ",\n";
-  j << "  \"timings\": {";
-  first = true;
-  for (const auto& [stage, seconds] : r.timings) {
-    j << (first ? "" : ", ") << quote(stage) << ": " << num(seconds);
-    first = false;
-  }
-  j << "},\n";
+  j << "  \"timings\": " << object(r.timings) << ",\n";
   j << "  \"threads\": " << r.threads << "\n}\n";
   return j.str();
 }

@@ -9,6 +9,10 @@
 namespace gisym {
 namespace {
 
+// `ahead` (how far a value is on the passing side of a threshold) as a share of `scale` (the
+// threshold), or `ahead` itself where the threshold is 0.
+double relative_margin(double ahead, double scale) { return scale > 0 ? ahead / scale : ahead; }
+
 bool is_identity(const SignSequence& s) {
   return std::all_of(s.begin(), s.end(), [](int v) { return v > 0; });
 }
@@ -538,20 +542,51 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   // fixed-share penalty (DetectionOptions::fixed_share_penalty). Only their order: which
   // candidates are refined, composed and picked stays with retention alone (re-ranking those
   // too lost TOSCA cat2's and michael0's symmetries under Belkin-Sun-Wang).
+  // (Unrefined maps: by score, as they were picked.)
+  const auto ranking = [&](int k) {
+    const Candidate& c = result.candidates[static_cast<size_t>(k)];
+    if (!refining) return -c.score;
+    return c.retention - options.fixed_share_penalty * (c.fixed_region >= 0 ? c.fixed_region : c.fixed);
+  };
   if (refining) {
     if (fixed_region && result.symmetries.size() > 1)
       for (const int k : result.symmetries) {
         Candidate& c = result.candidates[static_cast<size_t>(k)];
         c.fixed_region = fixed_region(c.query_map);
       }
-    const auto ranking = [&](int k) {
-      const Candidate& c = result.candidates[static_cast<size_t>(k)];
-      return c.retention - options.fixed_share_penalty * (c.fixed_region >= 0 ? c.fixed_region : c.fixed);
-    };
     std::stable_sort(result.symmetries.begin(), result.symmetries.end(),
                      [&](int a, int b) { return ranking(a) > ranking(b); });
   }
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
+  // How close each symmetry came to the gates it passed, and to the next candidate: the one
+  // reported after it, else the best one not reported that is another symmetry than every
+  // reported one.
+  int runner_up = -1;
+  for (size_t k = 0; k < result.candidates.size() && runner_up < 0 && !result.symmetries.empty(); ++k) {
+    const Candidate& c = result.candidates[k];
+    bool other = !c.kept && !is_identity(c.signs);
+    for (const int s : result.symmetries) other = other && !scorer.same_symmetry(result.candidates[static_cast<size_t>(s)], c);
+    if (other) runner_up = static_cast<int>(k);
+  }
+  const double best_retention = refining && !result.candidates.empty() ? result.candidates.front().retention : 0;
+  for (size_t r = 0; r < result.symmetries.size(); ++r) {
+    const int k = result.symmetries[r];
+    const Candidate& c = result.candidates[static_cast<size_t>(k)];
+    GateMargins m;
+    m.emplace_back("max-score", relative_margin(options.max_score - c.score, options.max_score));
+    m.emplace_back("max-fixed-share", relative_margin(options.max_fixed_share - c.fixed, options.max_fixed_share));
+    if (refining) {
+      m.emplace_back("min-retention", relative_margin(c.retention - options.min_retention, options.min_retention));
+      const double lowest = best_retention - options.max_retention_gap;
+      m.emplace_back("max-retention-gap", relative_margin(c.retention - lowest, lowest));
+    }
+    if (measured) m.emplace_back("max-distortion", relative_margin(options.max_distortion - c.distortion, options.max_distortion));
+    else m.emplace_back("max-coordinate-score", relative_margin(options.max_coordinate_score - c.coordinate_score,
+                                                                options.max_coordinate_score));
+    const int next = r + 1 < result.symmetries.size() ? result.symmetries[r + 1] : runner_up;
+    if (next >= 0) m.emplace_back("next-candidate", relative_margin(ranking(k) - ranking(next), std::abs(ranking(k))));
+    result.margins.push_back(std::move(m));
+  }
   if (refining)  // the unrefined pool too, for the report
     for (const Candidate& c : pool_list()) result.candidates.push_back(c);
   return result;

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gisym/map_refinement.h"
@@ -121,6 +122,13 @@ struct Candidate {
   Eigen::MatrixXd functional_map;  // refined candidates: C (K x K) of their map; else empty
 };
 
+// How far a reported symmetry passed each gate, as a share of the gate's threshold, named by its
+// option: (threshold - value) / threshold for a max-, (value - threshold) / threshold for a min-
+// gate (max-retention-gap: the retention against the best's less the gap); "next-candidate":
+// how far its ranking value is ahead of the next candidate's, as a share of its own. Below 0.1:
+// another CPU's rounding or a small change of the mesh may change the answer.
+using GateMargins = std::vector<std::pair<std::string, double>>;
+
 struct DetectionResult {
   std::vector<EigenfunctionTest> eigenfunctions;
   std::vector<CouplingTest> couplings;
@@ -130,6 +138,7 @@ struct DetectionResult {
   // The gates applied: refined maps' retention (min_retention), and then their distortion
   // (max_distortion) where it was measured, else the coordinate score (max_coordinate_score).
   bool refined = false, measured = false;
+  std::vector<GateMargins> margins;    // per symmetry, in the order of `symmetries`
 };
 
 // The geodesic distortion of a map given on the queries (image[r] = T(queries[r])); see
