@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import re
@@ -56,6 +57,32 @@ OPTION_KEYS = ("laplacian", "eigenpairs", "dims", "repeat-tol", "negative-thresh
                "exhaustive")
 
 SYM_FILE_RE = re.compile(r"^symmetry-(\d+)\.txt$")
+# report.json's facts of the run's machine and clock, not of its answer: left out of output_digests.
+RUN_FACTS = ("timings", "threads")
+MACHINE_OPTIONS = ("threads", "max-memory")
+MACHINE_MEMORY = ("limit",)
+
+
+def output_digests(out_dir, returncode, stderr):
+    """SHA-256 of each output of one `gisym detect` run (the exit status and its message too), with
+    report.json's facts of the machine and clock left out: what must be the same on every CPU."""
+    digests = {"exit": "%d %s" % (returncode, stderr.strip().rsplit("gisym: ", 1)[-1] if returncode else "")}
+    out_dir = Path(out_dir)
+    if out_dir.is_dir():
+        for path in sorted(out_dir.iterdir()):
+            if path.name == "report.json":
+                report = json.loads(path.read_text())
+                for key in RUN_FACTS:
+                    report.pop(key, None)
+                for key in MACHINE_OPTIONS:
+                    report.get("options", {}).pop(key, None)
+                for key in MACHINE_MEMORY:
+                    report.get("memory", {}).pop(key, None)
+                data = json.dumps(report, sort_keys=True).encode()
+            else:
+                data = path.read_bytes()
+            digests[path.name] = hashlib.sha256(data).hexdigest()
+    return digests
 
 
 class Outputs:

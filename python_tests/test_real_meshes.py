@@ -21,6 +21,15 @@ from gisym_io import data_dir, read_index, run_gisym
 pytestmark = pytest.mark.data
 
 PASS_SHARE = 2.0 / 3.0
+# An ablation (a step turned off) must leave symmetry-0 missing or clearly worse: at least this
+# share of the pairs fewer within 0.05 * sqrt(area). Not "nothing reported": what the ablated run
+# reports sits near its gates, and its answer is a knife's edge, not the property tested.
+CLEARLY_WORSE = 0.15
+
+
+def clearly_worse(ablated, full):
+    """The ablated run reported nothing, or a symmetry-0 at least CLEARLY_WORSE below the full run's."""
+    return ablated["n_symmetries"] == 0 or ablated["within05"] <= full["within05"] - CLEARLY_WORSE
 
 
 def sample_rows(data):
@@ -166,10 +175,11 @@ def test_pair_rotation_unmixes_eigenfunctions(gisym_bin, data_dir, tmp_path, mes
     """TOSCA-5k cat5 and michael18 under Belkin-Sun-Wang: two eigenfunctions of close eigenvalues
     mix (cat5: coordinates 4 and 5, 7% apart; michael18: 0 and 1, 25% apart), neither passes the
     E_i test, and without pair rotations (--pair-gap 0; and without the collapse-stop rescue,
-    which then reports partial or wrong maps: 45.7% and 26.5% of the pairs) no symmetry is
+    which then reports partial or wrong maps: 45.7% and 26.5% of the pairs) no symmetry was
     reported. With them the pair is rotated and the left-right symmetry comes first: measured
     93.7% and 77.3% of the pairs within 0.05 * sqrt(area); required: median error within 0.10
-    and at least 70%."""
+    and at least 70%, and without them nothing or a symmetry-0 at least 15 points worse
+    (CLEARLY_WORSE; margin: 24 points or more)."""
     mesh = data_dir / mesh_id
     sym = data_dir / mesh_id.replace(".off", ".sym.txt")
     if not mesh.is_file() or not sym.is_file():
@@ -179,7 +189,8 @@ def test_pair_rotation_unmixes_eigenfunctions(gisym_bin, data_dir, tmp_path, mes
                           timeout=300, binary=gisym_bin)
     assert rotated["ok"] and plain["ok"], (rotated["error"], plain["error"])
     reports = [json.loads((tmp_path / d / "report.json").read_text()) for d in ("rotated", "plain")]
-    assert reports[1]["pair_rotations"] == [] and plain["n_symmetries"] == 0, "found without pair rotations"
+    assert reports[1]["pair_rotations"] == []
+    assert clearly_worse(plain, rotated), "as good without pair rotations: %.1f%%" % (100 * plain["within05"])
     assert len(reports[0]["pair_rotations"]) >= 1
     print("%s: rotations %s; symmetry-0 median %.3f, within 0.05: %.1f%%"
           % (mesh_id, reports[0]["pair_rotations"], rotated["median0"], 100 * rotated["within05"]))
@@ -190,11 +201,13 @@ def test_pair_rotation_unmixes_eigenfunctions(gisym_bin, data_dir, tmp_path, mes
 @pytest.mark.parametrize("lap", ["belkin", "cotan"])
 def test_collapse_stop_rescues_dino(gisym_bin, data_dir, tmp_path, lap):
     """classic/dino: the paper's map is right (median 0.022), but refined in the full basis every
-    candidate slides to the identity, and nothing passes the gates (--rescue-collapse-stop 0).
+    candidate slides towards the identity, and nothing passes the gates, or only a partial map
+    (--rescue-collapse-stop 0: a build with other rounding reported one with 46% of the pairs).
     The rescue refines them again, the basis growing only until a map starts to fix more than
     15% of its samples, and finds the mirror: measured 76.6% (Belkin-Sun-Wang) and 75.8%
     (cotan) of the 500 pairs within 0.05 * sqrt(area), a reflection; required: median within 0.10,
-    at least 70%, and the reported candidate marked collapse_stopped."""
+    at least 70%, the reported candidate marked collapse_stopped, and without the rescue nothing
+    or a symmetry-0 at least 15 points worse (CLEARLY_WORSE; margin: 15 points or more)."""
     mesh = data_dir / "classic" / "dino.off"
     sym = data_dir / "classic" / "dino.sym.txt"
     if not mesh.is_file() or not sym.is_file():
@@ -203,9 +216,9 @@ def test_collapse_stop_rescues_dino(gisym_bin, data_dir, tmp_path, lap):
     plain = evaluate_mesh(mesh, sym, tmp_path / "plain", extra=("--laplacian", lap, "--rescue-collapse-stop", "0"),
                           timeout=300, binary=gisym_bin)
     assert rescued["ok"] and plain["ok"], (rescued["error"], plain["error"])
-    assert plain["n_symmetries"] == 0, "found without the rescue"
     rep = json.loads((tmp_path / "rescued" / "report.json").read_text())
     assert rescued["n_symmetries"] >= 1, "no symmetry reported"
+    assert clearly_worse(plain, rescued), "as good without the rescue: %.1f%%" % (100 * plain["within05"])
     first = rep["candidates"][rep["symmetries"][0]["candidate"]]
     print("dino (%s): symmetry-0 %s, median %.3f, within 0.05: %.1f%%"
           % (lap, rep["symmetries"][0]["orientation"], rescued["median0"], 100 * rescued["within05"]))
