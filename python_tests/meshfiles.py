@@ -23,6 +23,29 @@ def write_off(path, V, F):
             fh.write("3 %d %d %d\n" % (f[0], f[1], f[2]))
 
 
+def write_obj(path, V, F):
+    V = np.asarray(V, dtype=float)
+    F = np.asarray(F, dtype=np.int64)
+    with open(path, "w") as fh:
+        for p in V:
+            fh.write("v %.17g %.17g %.17g\n" % (p[0], p[1], p[2]))
+        for f in F:
+            fh.write("f %d %d %d\n" % (f[0] + 1, f[1] + 1, f[2] + 1))
+
+
+def write_ply_ascii(path, V, F):
+    V = np.asarray(V, dtype=float)
+    F = np.asarray(F, dtype=np.int64)
+    with open(path, "w") as fh:
+        fh.write("ply\nformat ascii 1.0\nelement vertex %d\nproperty double x\nproperty double y\n"
+                 "property double z\nelement face %d\nproperty list uchar int vertex_indices\nend_header\n"
+                 % (len(V), len(F)))
+        for p in V:
+            fh.write("%.17g %.17g %.17g\n" % (p[0], p[1], p[2]))
+        for f in F:
+            fh.write("3 %d %d %d\n" % (f[0], f[1], f[2]))
+
+
 def write_ply_binary(path, V, F):
     V = np.asarray(V, dtype="<f8")
     F = np.asarray(F, dtype="<i4")

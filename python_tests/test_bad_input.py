@@ -218,6 +218,10 @@ def make_bad_input(kind, d):
         p = d / (kind + ".off")
         p.write_bytes(OFF_CASES[kind](V, F))
         return p
+    if kind in OBJ_CASES:
+        p = d / (kind + ".obj")
+        p.write_bytes(OBJ_CASES[kind](V, F))
+        return p
     raise KeyError(kind)
 
 
@@ -274,6 +278,20 @@ OFF_CASES = {
     "off_face_corner_count_huge": lambda V, F: off_text(V, F).replace("\n3 ", "\n100000000 ", 1).encode(),
     "off_binary_counts_huge": lambda V, F: _binary_off(V, F, n_v=900000000, n_f=900000000),
     "off_binary_truncated": lambda V, F: _binary_off(V, F)[:-10],
+    "off_binary_after_comment": lambda V, F: b"# a comment\n" + _binary_off(V, F),
+    "off_coordinate_beyond_double": lambda V, F: off_text(V, F).replace("\n", "\n1e400 ", 7)
+                                                                 .replace("\n1e400 ", "\n", 6).encode(),
+    "off_area_overflows": lambda V, F: off_text(V * 1e160, F).encode(),
+}
+
+
+def _obj_text(V, F):
+    return "".join("v %r %r %r\n" % tuple(map(float, p)) for p in V) + "".join("f %d %d %d\n" % tuple(f + 1) for f in F)
+
+
+OBJ_CASES = {
+    "obj_vertex_not_a_number": lambda V, F: _obj_text(V, F).replace("v ", "v x", 3).replace("v x", "v ", 2).encode(),
+    "obj_vertex_two_values": lambda V, F: _obj_text(V, F).replace("\nv ", "\nv 1 2 #", 1).encode(),
 }
 
 # Every refused input and the problem its one-line error must state.
@@ -316,6 +334,11 @@ BAD_INPUTS = {
     "off_face_corner_count_huge": "face 0 announces '100000000' corners but lists 3 values",
     "off_binary_counts_huge": "binary OFF header claims 900000000 vertices and 900000000 faces",
     "off_binary_truncated": "the file ends inside face 319 (truncated, or its corner count 3 is wrong)",
+    "off_binary_after_comment": "binary OFF: the header must be the first line, not a comment",
+    "off_coordinate_beyond_double": "vertex 5 has a NaN or infinite coordinate",
+    "off_area_overflows": "its surface area overflows double precision (coordinates up to 1e+160)",
+    "obj_vertex_not_a_number": "line 3: 'x-0.5257311121191336' is not a coordinate",
+    "obj_vertex_two_values": "line 2: vertex 1 has 2 values, expected 3",
 }
 
 

@@ -6,7 +6,7 @@ import pytest
 
 import shapes
 from gisym_io import run_gisym, validate_outputs
-from meshfiles import write_off
+from meshfiles import write_obj, write_off, write_ply_ascii, write_ply_binary
 
 
 @pytest.fixture(scope="module")
@@ -144,3 +144,65 @@ def test_asymmetric_mesh_reports_no_symmetry_with_scores(tmp_path):
     scores = [c["score"] for c in rep["candidates"]]
     assert scores and all(np.isfinite(scores)), "the candidates' scores are not all reported"
     assert not any(c["kept"] for c in rep["candidates"])
+
+
+# --------------------------------------------------------------------------- files as other tools write them
+
+
+def run_file(tmp_path, mesh, name, n_vertices):
+    out = tmp_path / name
+    res = run_gisym(["detect", mesh, "-o", out, "--quiet"], cwd=tmp_path, timeout=300)
+    assert res.returncode == 0, res.stderr
+    return validate_outputs(out, n_vertices)
+
+
+def same_maps(a, b):
+    """The two runs' symmetry files agree but for the mesh path in their headers, and their
+    score and energy: the egg's symmetries are exact, so these are rounding noise near 0 (1e-26
+    measured), which the coordinates' last bits change."""
+    assert len(a.maps) == len(b.maps) and a.maps
+    noise = ("mesh", "score", "energy")
+    for ha, hb, ma, mb in zip(a.headers, b.headers, a.maps, b.maps):
+        assert {k: v for k, v in ha.items() if k not in noise} == {k: v for k, v in hb.items() if k not in noise}
+        assert abs(float(ha["score"]) - float(hb["score"])) < 1e-12
+        assert np.array_equal(ma, mb)
+
+
+@pytest.fixture(scope="module")
+def egg_reference(tmp_path_factory, egg):
+    d = tmp_path_factory.mktemp("reference")
+    write_off(d / "egg.off", egg.V, egg.F)
+    return run_file(d, d / "egg.off", "out", egg.n_vertices)
+
+
+def test_off_comments(tmp_path, egg, egg_reference):
+    """'#' comments where a line may start and after the values of a line (as Geomview's and
+    trimesh's readers take them) are read, and the mesh is the same."""
+    lines = ["# written by a scanner", "OFF # the header", "", "# counts:",
+             "%d %d 0  # vertices faces edges" % (egg.n_vertices, len(egg.F)), "# the vertices"]
+    lines += ["%.17g %.17g %.17g%s" % (*p, "  # vertex %d" % k if k % 7 == 0 else "") for k, p in enumerate(egg.V)]
+    lines += ["#", "# the faces"] + ["3 %d %d %d" % tuple(f) + ("#face" if k % 5 == 0 else "")
+                                      for k, f in enumerate(egg.F)]
+    lines += ["# the end"]
+    mesh = tmp_path / "comments.off"
+    mesh.write_text("\n".join(lines) + "\n")
+    same_maps(run_file(tmp_path, mesh, "out", egg.n_vertices), egg_reference)
+
+
+WRITERS = {"off": (".off", write_off), "obj": (".obj", write_obj), "ply_ascii": (".ply", write_ply_ascii),
+           "ply_binary_double": (".ply", write_ply_binary)}
+# Beyond single precision: 1e-150 and 1e150 are out of float's range; a 6.5e6 offset (a scan in
+# geographic coordinates, in metres) leaves float a resolution of 0.5 on a shape of size 2.
+TRANSFORMS = {"scale_1e-150": lambda V: V * 1e-150, "scale_1e150": lambda V: V * 1e150,
+              "offset_6.5e6": lambda V: V + np.array([6.5e6, -6.5e6, 6.5e6])}
+
+
+@pytest.mark.parametrize("transform", sorted(TRANSFORMS))
+@pytest.mark.parametrize("fmt", sorted(WRITERS))
+def test_coordinates_in_double_precision(tmp_path, egg, egg_reference, fmt, transform):
+    """Every ASCII format, and binary PLY with double properties, is read in double precision,
+    and the detector normalises any scale exactly: the maps are the scale-1 mesh's."""
+    ext, write = WRITERS[fmt]
+    mesh = tmp_path / ("egg" + ext)
+    write(mesh, TRANSFORMS[transform](egg.V), egg.F)
+    same_maps(run_file(tmp_path, mesh, "out", egg.n_vertices), egg_reference)

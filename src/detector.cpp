@@ -104,11 +104,13 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
     throw input_error(path, "has " + std::to_string(report.mesh.components) +
                                 " connected components (use --largest-component to process the largest)");
   const int components = report.mesh.components;
-  const int keep = largest_component(V_in, F_all, labels, components);
+  // From here on the mesh scaled by a power of two (exact), so that no area over- or underflows.
+  const Eigen::MatrixXd V_scaled = exactly_rescaled(V_in);
+  const int keep = largest_component(V_scaled, F_all, labels, components);
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   Eigen::VectorXi to_input;
-  extract_component(V_in, F_all, labels, keep, V, F, to_input);
+  extract_component(V_scaled, F_all, labels, keep, V, F, to_input);
   report.used_largest_component = components > 1;
   report.used_vertices = static_cast<int>(V.rows());
   const int needed = least_vertices(o);

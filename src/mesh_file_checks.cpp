@@ -1,6 +1,7 @@
 #include "mesh_file_checks.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -52,14 +53,16 @@ bool whole_real(std::string_view t, double& value) {
   return end == s.c_str() + s.size();
 }
 
-// Lines of a text file after its header, numbered from 1 as an editor would.
+// Lines of a text file after its header, numbered from 1 as an editor would; with `comments`,
+// '#' and what follows it on its line are no data.
 class Lines {
  public:
-  explicit Lines(std::ifstream& in) : in_(in) {}
+  explicit Lines(std::ifstream& in, bool comments = false) : in_(in), comments_(comments) {}
   // The next line with a token, or false at the end of the file.
   bool next(std::vector<std::string_view>& tokens) {
     while (std::getline(in_, line_)) {
       ++number_;
+      if (comments_) line_.erase(std::min(line_.find('#'), line_.size()));
       tokens = split(line_);
       if (!tokens.empty()) return true;
     }
@@ -70,18 +73,25 @@ class Lines {
 
  private:
   std::ifstream& in_;
+  const bool comments_;
   std::string line_;
   long long number_ = 0;
 };
 
-// The first three values of an OFF vertex line: numbers, and finite.
-void check_vertex(const std::string& path, long long index, const std::vector<std::string_view>& t, long long line) {
+// The first three of a vertex line's `count` values (OFF, OBJ): numbers, and finite; `expected`
+// values at least.
+std::array<double, 3> read_vertex(const std::string& path, long long index, const std::string_view* values,
+                                  size_t count, size_t expected, long long line) {
+  if (count < expected)
+    throw input_error(path, "line " + std::to_string(line) + ": vertex " + std::to_string(index) + " has " +
+                                std::to_string(count) + " values, expected " + std::to_string(expected));
+  std::array<double, 3> p{};
   for (size_t c = 0; c < 3; ++c) {
-    double x = 0;
-    if (!whole_real(t[c], x))
-      throw input_error(path, "line " + std::to_string(line) + ": '" + shown(t[c]) + "' is not a coordinate");
-    if (!std::isfinite(x)) throw input_error(path, "vertex " + std::to_string(index) + " has a NaN or infinite coordinate");
+    if (!whole_real(values[c], p[c]))
+      throw input_error(path, "line " + std::to_string(line) + ": '" + shown(values[c]) + "' is not a coordinate");
+    if (!std::isfinite(p[c])) throw input_error(path, "vertex " + std::to_string(index) + " has a NaN or infinite coordinate");
   }
+  return p;
 }
 
 std::string too_big(const char* format, long long vertices, long long faces) {
@@ -123,11 +133,11 @@ void check_binary_off(const std::string& path, std::ifstream& in, std::uintmax_t
 
 }  // namespace
 
-void check_off_file(const std::string& path, std::uintmax_t file_size) {
+void check_off_file(const std::string& path, std::uintmax_t file_size, ScannedMesh& scanned) {
   std::ifstream in(path, std::ios::binary);
-  std::string first;
-  std::getline(in, first);
-  const std::vector<std::string_view> head = split(first);
+  Lines lines(in, true);
+  std::vector<std::string_view> head;
+  lines.next(head);
   // OpenMesh's header: [ST][C][N]OFF, optionally followed by BINARY; it reads nothing else there.
   std::string_view keyword = head.empty() ? std::string_view() : head[0];
   const bool texcoords = keyword.substr(0, 2) == "ST";
@@ -136,28 +146,20 @@ void check_off_file(const std::string& path, std::uintmax_t file_size) {
   if (colours) keyword.remove_prefix(1);
   const bool normals = !keyword.empty() && keyword[0] == 'N';
   if (normals) keyword.remove_prefix(1);
-  if (keyword != "OFF") throw input_error(path, "not an OFF file (the first line is not an OFF header)");
+  if (keyword != "OFF") throw input_error(path, "not an OFF file (its first line that is not a comment is not an OFF header)");
   if (head.size() > 1 && head[1] == "BINARY") {
     if (texcoords || colours || normals)
       throw input_error(path, "binary OFF with colours, normals or texture coordinates is not supported");
     if (head.size() > 2) throw input_error(path, "malformed binary OFF header");
+    if (lines.number() != 1) throw input_error(path, "binary OFF: the header must be the first line, not a comment");
     return check_binary_off(path, in, file_size);
   }
-  if (head.size() > 1 && head[1][0] != '#')
+  if (head.size() > 1)
     throw input_error(path, "the vertex and face counts must be on the line after '" + shown(head[0]) + "'");
 
-  Lines lines(in);
-  lines.skip_header(1);
+  // ASCII: read here, in double precision (OpenMesh's reader reads float and knows no comments).
   std::vector<std::string_view> t;
-  // OpenMesh knows no comments in the body of an OFF file: it would misread them as numbers.
-  auto next = [&](const char* what) {
-    if (!lines.next(t)) return false;
-    for (const auto& token : t)
-      if (token[0] == '#')
-        throw input_error(path, "line " + std::to_string(lines.number()) + ": comments are not supported after the header (in " + what + ")");
-    return true;
-  };
-  if (!next("the counts")) throw input_error(path, "truncated OFF header (no vertex and face counts)");
+  if (!lines.next(t)) throw input_error(path, "truncated OFF header (no vertex and face counts)");
   long long nv = 0, nf = 0, ne = 0;
   if (t.size() < 2 || t.size() > 3 || !whole_integer(t[0], nv) || !whole_integer(t[1], nf) ||
       (t.size() == 3 && !whole_integer(t[2], ne)))
@@ -168,25 +170,26 @@ void check_off_file(const std::string& path, std::uintmax_t file_size) {
     throw input_error(path, too_big("OFF", nv, nf));
 
   const size_t vertex_values = normals ? 6 : 3;
+  scanned.points.resize(static_cast<size_t>(nv));
   for (long long v = 0; v < nv; ++v) {
-    if (!next("a vertex"))
+    if (!lines.next(t))
       throw input_error(path, "truncated: " + std::to_string(v) + " of the header's " + std::to_string(nv) + " vertices");
-    if (t.size() < vertex_values)
-      throw input_error(path, "line " + std::to_string(lines.number()) + ": vertex " + std::to_string(v) + " has " +
-                                  std::to_string(t.size()) + " values, expected " + std::to_string(vertex_values));
-    check_vertex(path, v, t, lines.number());
+    scanned.points[static_cast<size_t>(v)] = read_vertex(path, v, t.data(), t.size(), vertex_values, lines.number());
   }
+  scanned.faces.resize(static_cast<size_t>(nf));
+  scanned.has_faces = true;
   for (long long f = 0; f < nf; ++f) {
-    if (!next("a face"))
+    if (!lines.next(t))
       throw input_error(path, "truncated: " + std::to_string(f) + " of the header's " + std::to_string(nf) + " faces");
     long long corners = 0;
     if (!whole_integer(t[0], corners) || corners < 0 || static_cast<size_t>(corners) > t.size() - 1)
       throw input_error(path, "line " + std::to_string(lines.number()) + ": face " + std::to_string(f) + " announces '" +
                                   shown(t[0]) + "' corners but lists " + std::to_string(t.size() - 1) + " values");
-    // OpenMesh reads face colours only with a COFF header; elsewhere they would shift every face.
+    // Face colours belong to a COFF header; elsewhere values after the corners are a mistake.
     if (!colours && static_cast<size_t>(corners) + 1 < t.size())
       throw input_error(path, "line " + std::to_string(lines.number()) + ": face " + std::to_string(f) +
                                   " has values after its corners (face colours need a COFF header)");
+    std::vector<int>& face = scanned.faces[static_cast<size_t>(f)];
     for (long long c = 1; c <= corners; ++c) {
       long long v = 0;
       if (!whole_integer(t[static_cast<size_t>(c)], v))
@@ -194,20 +197,27 @@ void check_off_file(const std::string& path, std::uintmax_t file_size) {
                                     "' is not a vertex index");
       if (v < 0 || v >= nv)
         throw input_error(path, "face " + std::to_string(f) + " refers to vertex " + std::to_string(v) + ", which does not exist");
+      face.push_back(static_cast<int>(v));
     }
   }
-  if (next("the end"))
+  if (lines.next(t))
     throw input_error(path, "line " + std::to_string(lines.number()) + ": data after the header's " + std::to_string(nv) +
                                 " vertices and " + std::to_string(nf) + " faces (a count is too small?)");
 }
 
 namespace {
 
+// A PLY scalar type: its size in bytes (0: unknown), signedness and kind.
+struct PlyType {
+  int size = 0;
+  bool is_signed = false, is_float = false;
+};
+
 struct PlyProperty {
   std::string name;
-  int size = 0;        // bytes of the value, or of each list item
-  int count_size = 0;  // bytes of a list's count; 0: not a list
-  bool count_signed = false;
+  PlyType value;  // of the value, or of each list item
+  PlyType count;  // of a list's count; size 0: not a list
+  int axis = -1;  // 0, 1, 2 for x, y, z
 };
 
 struct PlyElement {
@@ -216,26 +226,43 @@ struct PlyElement {
   std::vector<PlyProperty> properties;
 };
 
-int ply_type_size(std::string_view type, bool* is_signed = nullptr) {
+PlyType ply_type(std::string_view type) {
   static const struct {
     const char* name;
-    int size;
-    bool is_signed;
-  } types[] = {{"char", 1, true},    {"int8", 1, true},    {"uchar", 1, false},  {"uint8", 1, false},
-               {"short", 2, true},   {"int16", 2, true},   {"ushort", 2, false}, {"uint16", 2, false},
-               {"int", 4, true},     {"int32", 4, true},   {"uint", 4, false},   {"uint32", 4, false},
-               {"float", 4, true},   {"float32", 4, true}, {"double", 8, true},  {"float64", 8, true}};
+    PlyType type;
+  } types[] = {{"char", {1, true, false}},    {"int8", {1, true, false}},     {"uchar", {1, false, false}},
+               {"uint8", {1, false, false}},  {"short", {2, true, false}},    {"int16", {2, true, false}},
+               {"ushort", {2, false, false}}, {"uint16", {2, false, false}},  {"int", {4, true, false}},
+               {"int32", {4, true, false}},   {"uint", {4, false, false}},    {"uint32", {4, false, false}},
+               {"float", {4, true, true}},    {"float32", {4, true, true}},   {"double", {8, true, true}},
+               {"float64", {8, true, true}}};
   for (const auto& t : types)
-    if (type == t.name) {
-      if (is_signed) *is_signed = t.is_signed;
-      return t.size;
-    }
-  return 0;
+    if (type == t.name) return t.type;
+  return {};
+}
+
+// The value of type `t` stored at `b` in a binary PLY body.
+double ply_binary_value(const unsigned char* b, const PlyType& t, bool big_endian) {
+  std::uint64_t raw = 0;
+  for (int i = 0; i < t.size; ++i) raw |= static_cast<std::uint64_t>(b[big_endian ? t.size - 1 - i : i]) << (8 * i);
+  if (t.is_float && t.size == 4) {
+    float f;
+    const std::uint32_t bits = static_cast<std::uint32_t>(raw);
+    std::memcpy(&f, &bits, 4);
+    return f;
+  }
+  if (t.is_float) {
+    double d;
+    std::memcpy(&d, &raw, 8);
+    return d;
+  }
+  if (t.is_signed && (raw >> (8 * t.size - 1)) & 1u) return static_cast<double>(static_cast<long long>(raw) - (1ll << (8 * t.size)));
+  return static_cast<double>(raw);
 }
 
 }  // namespace
 
-void check_ply_file(const std::string& path, std::uintmax_t file_size) {
+void check_ply_file(const std::string& path, std::uintmax_t file_size, ScannedMesh& scanned) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   std::vector<PlyElement> elements;
@@ -271,18 +298,18 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
       if (elements.empty()) throw header_error("property before any element");
       PlyProperty p;
       if (t.size() == 5 && t[1] == "list") {
-        p.count_size = ply_type_size(t[2], &p.count_signed);
-        p.size = ply_type_size(t[3]);
-        const bool integer_count = p.count_size > 0 && t[2].find("float") == std::string_view::npos &&
-                                   t[2] != "double";
-        if (!integer_count || p.size == 0) throw header_error("unknown list type in '" + shown(line) + "'");
+        p.count = ply_type(t[2]);
+        p.value = ply_type(t[3]);
+        if (p.count.size == 0 || p.count.is_float || p.value.size == 0)
+          throw header_error("unknown list type in '" + shown(line) + "'");
         p.name = std::string(t[4]);
       } else if (t.size() == 3) {
         // OpenMesh also accepts "property NAME TYPE".
-        const bool name_first = ply_type_size(t[1]) == 0;
-        p.size = ply_type_size(t[name_first ? 2 : 1]);
-        if (p.size == 0) throw header_error("unknown property type in '" + shown(line) + "'");
+        const bool name_first = ply_type(t[1]).size == 0;
+        p.value = ply_type(t[name_first ? 2 : 1]);
+        if (p.value.size == 0) throw header_error("unknown property type in '" + shown(line) + "'");
         p.name = std::string(t[name_first ? 1 : 2]);
+        if (p.name.size() == 1 && p.name[0] >= 'x' && p.name[0] <= 'z') p.axis = p.name[0] - 'x';
       } else {
         throw header_error("malformed property line '" + shown(line) + "'");
       }
@@ -292,6 +319,19 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
     }
   }
   if (format.empty()) throw input_error(path, "PLY header has no format line");
+  // The vertex element's coordinates, kept when it has all of x, y and z (OpenMesh's vertices).
+  const PlyElement* vertices = nullptr;
+  for (const PlyElement& e : elements)
+    if (e.name == "vertex" && !vertices) {
+      int axes = 0;
+      for (const PlyProperty& p : e.properties) axes |= p.axis >= 0 ? 1 << p.axis : 0;
+      if (axes == 7) vertices = &e;
+    }
+  auto keep = [&](const PlyElement& e, const PlyProperty& p, long long k, double x) {
+    if (&e != vertices || p.axis < 0) return;
+    if (!std::isfinite(x)) throw input_error(path, "vertex " + std::to_string(k) + " has a NaN or infinite coordinate");
+    scanned.points[static_cast<size_t>(k)][static_cast<size_t>(p.axis)] = x;
+  };
   const std::streamoff body_start = in.tellg();
   const std::uintmax_t body = file_size - static_cast<std::uintmax_t>(body_start);
   if (format != "ascii") {
@@ -310,7 +350,15 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
   }
 
   if (format == "ascii") {
-    // One line per element instance, holding exactly its properties' values.
+    // One line per element instance, holding exactly its properties' values. The faces are read
+    // here too (OpenMesh's ASCII reader loses its place at a value beyond float range): the
+    // corner lists OpenMesh reads, the face element's vertex_indices or vertex_index.
+    const PlyProperty* corners = nullptr;
+    for (const PlyElement& e : elements)
+      for (const PlyProperty& p : e.properties)
+        if (e.name == "face" && p.count.size > 0 && (p.name == "vertex_indices" || p.name == "vertex_index") && !corners)
+          corners = &p;
+    scanned.has_faces = vertices != nullptr;
     Lines lines(in);
     lines.skip_header(header_lines);
     std::vector<std::string_view> t;
@@ -318,6 +366,7 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
       if (static_cast<std::uintmax_t>(e.count) > body / 2)  // a line takes at least 2 bytes ("0\n")
         throw input_error(path, "PLY header claims " + std::to_string(e.count) + " " + shown(e.name) +
                                     " elements, more than the file can hold");
+      if (&e == vertices) scanned.points.resize(static_cast<size_t>(e.count));
       for (long long k = 0; k < e.count; ++k) {
         if (!lines.next(t))
           throw input_error(path, "truncated: " + std::to_string(k) + " of the header's " + std::to_string(e.count) + " " +
@@ -325,19 +374,23 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
         size_t at = 0;
         for (const PlyProperty& p : e.properties) {
           long long n = 1;
-          if (p.count_size > 0) {
+          if (p.count.size > 0) {
             if (at >= t.size() || !whole_integer(t[at], n) || n < 0 || static_cast<size_t>(n) > t.size() - at - 1)
               throw input_error(path, "line " + std::to_string(lines.number()) + ": list '" + shown(p.name) +
                                           "' announces more values than the line holds");
             ++at;
           }
+          if (&p == corners) scanned.faces.emplace_back();
           for (long long i = 0; i < n; ++i, ++at) {
             double x = 0;
             if (at >= t.size() || !whole_real(t[at], x))
               throw input_error(path, "line " + std::to_string(lines.number()) + ": too few or malformed values for " +
                                           shown(e.name) + " " + std::to_string(k));
-            if (e.name == "vertex" && !std::isfinite(x) && (p.name == "x" || p.name == "y" || p.name == "z"))
-              throw input_error(path, "vertex " + std::to_string(k) + " has a NaN or infinite coordinate");
+            if (p.count.size == 0) keep(e, p, k, x);
+            if (&p != corners) continue;
+            if (!(x == std::floor(x) && std::fabs(x) < 2e9))
+              throw input_error(path, "line " + std::to_string(lines.number()) + ": '" + shown(t[at]) + "' is not a vertex index");
+            scanned.faces.back().push_back(static_cast<int>(x));
           }
         }
         if (at != t.size())
@@ -359,31 +412,33 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
   };
   for (const PlyElement& e : elements) {
     std::uintmax_t fixed = 0;
-    for (const PlyProperty& p : e.properties) fixed += static_cast<std::uintmax_t>(p.count_size > 0 ? p.count_size : p.size);
+    for (const PlyProperty& p : e.properties) fixed += static_cast<std::uintmax_t>(p.count.size > 0 ? p.count.size : p.value.size);
     if (fixed == 0 && e.count > 0) throw input_error(path, "PLY element '" + shown(e.name) + "' has no properties");
     if (fixed > 0 && static_cast<std::uintmax_t>(e.count) > left / fixed)
       throw input_error(path, "PLY header claims " + std::to_string(e.count) + " " + shown(e.name) +
                                   " elements, more than the file can hold");
+    if (&e == vertices) scanned.points.resize(static_cast<size_t>(e.count));
+    unsigned char b[8];
     for (long long k = 0; k < e.count; ++k)
       for (const PlyProperty& p : e.properties) {
-        if (p.count_size == 0) {
-          consume(static_cast<std::uintmax_t>(p.size), e, k);
-          in.seekg(p.size, std::ios::cur);
+        if (p.count.size == 0) {
+          consume(static_cast<std::uintmax_t>(p.value.size), e, k);
+          if (&e == vertices && p.axis >= 0) {
+            in.read(reinterpret_cast<char*>(b), p.value.size);
+            keep(e, p, k, ply_binary_value(b, p.value, big_endian));
+          } else {
+            in.seekg(p.value.size, std::ios::cur);
+          }
           continue;
         }
-        consume(static_cast<std::uintmax_t>(p.count_size), e, k);
-        unsigned char b[4] = {0, 0, 0, 0};
-        in.read(reinterpret_cast<char*>(b), p.count_size);
-        std::uint32_t raw = 0;
-        for (int i = 0; i < p.count_size; ++i)
-          raw |= static_cast<std::uint32_t>(b[big_endian ? p.count_size - 1 - i : i]) << (8 * i);
-        long long n = raw;
-        if (p.count_signed && (raw >> (8 * p.count_size - 1)) & 1u) n -= 1ll << (8 * p.count_size);
-        if (n < 0 || static_cast<std::uintmax_t>(n) > left / static_cast<std::uintmax_t>(p.size))
+        consume(static_cast<std::uintmax_t>(p.count.size), e, k);
+        in.read(reinterpret_cast<char*>(b), p.count.size);
+        const long long n = static_cast<long long>(ply_binary_value(b, p.count, big_endian));
+        if (n < 0 || static_cast<std::uintmax_t>(n) > left / static_cast<std::uintmax_t>(p.value.size))
           throw input_error(path, shown(e.name) + " " + std::to_string(k) + ": list '" + shown(p.name) + "' claims " +
                                       std::to_string(n) + " values, more than the file holds");
-        consume(static_cast<std::uintmax_t>(n) * static_cast<std::uintmax_t>(p.size), e, k);
-        in.seekg(n * p.size, std::ios::cur);
+        consume(static_cast<std::uintmax_t>(n) * static_cast<std::uintmax_t>(p.value.size), e, k);
+        in.seekg(n * p.value.size, std::ios::cur);
       }
   }
   if (!in) throw input_error(path, "unreadable PLY data");
@@ -397,11 +452,15 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size) {
   }
 }
 
-void check_obj_file(const std::string& path) {
+void check_obj_file(const std::string& path, ScannedMesh& scanned) {
   std::ifstream in(path, std::ios::binary);
-  Lines lines(in);
+  Lines lines(in, true);
   std::vector<std::string_view> t;
   while (lines.next(t)) {
+    if (t[0] == "v") {
+      const long long index = static_cast<long long>(scanned.points.size());
+      scanned.points.push_back(read_vertex(path, index, t.data() + 1, t.size() - 1, 3, lines.number()));
+    }
     if (t[0] != "f") continue;
     for (size_t c = 1; c < t.size(); ++c)
       if (t[c][0] == '/')

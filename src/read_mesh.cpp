@@ -4,6 +4,7 @@
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -19,36 +20,29 @@ using namespace OpenMesh;
 
 // OpenMesh's readers feed an importer. This one records the file's vertices and faces exactly as
 // they come (a face soup), so that vertex order is the file's and faces OpenMesh's own mesh would
-// reject as non-manifold are kept: the Laplacians need only triangles.
+// reject as non-manifold are kept: the Laplacians need only triangles. Corner indices are checked
+// once the vertices are final (read_mesh()).
 class SoupImporter : public IO::BaseImporter {
  public:
-  std::vector<Vec3d> points;
-  std::vector<std::vector<int>> faces;
-  int invalid_faces = 0;
+  ScannedMesh soup;
 
   VertexHandle add_vertex(const Vec3f& p) override { return add_vertex(Vec3d(p)); }
   VertexHandle add_vertex(const Vec3d& p) override {
-    points.push_back(p);
-    return VertexHandle(static_cast<int>(points.size()) - 1);
+    soup.points.push_back({p[0], p[1], p[2]});
+    return VertexHandle(static_cast<int>(soup.points.size()) - 1);
   }
   VertexHandle add_vertex() override { return add_vertex(Vec3d(0, 0, 0)); }
   FaceHandle add_face(const VHandles& idx) override {
     std::vector<int> face;
-    for (const auto& v : idx) {
-      if (v.idx() < 0 || v.idx() >= static_cast<int>(points.size())) {
-        ++invalid_faces;
-        return FaceHandle();
-      }
-      face.push_back(v.idx());
-    }
-    faces.push_back(std::move(face));
-    return FaceHandle(static_cast<int>(faces.size()) - 1);
+    for (const auto& v : idx) face.push_back(v.idx());
+    soup.faces.push_back(std::move(face));
+    return FaceHandle(static_cast<int>(soup.faces.size()) - 1);
   }
   void set_point(VertexHandle v, const Vec3f& p) override {
-    if (v.idx() >= 0 && v.idx() < static_cast<int>(points.size())) points[v.idx()] = Vec3d(p);
+    if (v.idx() >= 0 && v.idx() < static_cast<int>(soup.points.size())) soup.points[v.idx()] = {p[0], p[1], p[2]};
   }
-  size_t n_vertices() const override { return points.size(); }
-  size_t n_faces() const override { return faces.size(); }
+  size_t n_vertices() const override { return soup.points.size(); }
+  size_t n_faces() const override { return soup.faces.size(); }
   size_t n_edges() const override { return 0; }
 
   // Attributes gisym does not use.
@@ -122,25 +116,40 @@ void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, 
     throw input_error(path, "unknown mesh format '" + ext + "' (expected .off, .ply, .obj or .stl)");
   const std::uintmax_t size = fs::file_size(path, ec);
   if (size == 0) throw input_error(path, "empty file");
-  if (ext == ".off") check_off_file(path, size);
-  if (ext == ".ply") check_ply_file(path, size);
-  if (ext == ".obj") check_obj_file(path);
-
-  SoupImporter soup;
-  bool ok;
-  {
-    SilenceOpenMesh quiet;
-    IO::Options options;
-    ok = IO::IOManager().read(path, soup, options);
+  // The checks read the coordinates in double precision (OpenMesh's readers give float), and
+  // ASCII OFF whole.
+  ScannedMesh mesh;
+  if (ext == ".off") check_off_file(path, size, mesh);
+  if (ext == ".ply") check_ply_file(path, size, mesh);
+  if (ext == ".obj") check_obj_file(path, mesh);
+  if (!mesh.has_faces) {
+    SoupImporter importer;
+    bool ok;
+    {
+      SilenceOpenMesh quiet;
+      IO::Options options;
+      ok = IO::IOManager().read(path, importer, options);
+    }
+    if (!ok) throw input_error(path, "not a readable " + ext.substr(1) + " mesh (truncated or malformed)");
+    // OpenMesh's OBJ reader skips a vertex beyond float range, yet numbers the faces' corners by
+    // the file's vertex lines, which the check counted.
+    if (mesh.points.empty()) mesh.points = std::move(importer.soup.points);
+    else if (importer.soup.points.size() > mesh.points.size())
+      throw input_error(path, "OpenMesh read " + std::to_string(importer.soup.points.size()) + " vertices, more than the " +
+                                  std::to_string(mesh.points.size()) + " of the file");
+    mesh.faces = std::move(importer.soup.faces);
   }
-  if (!ok) throw input_error(path, "not a readable " + ext.substr(1) + " mesh (truncated or malformed)");
-  if (soup.invalid_faces > 0)
-    throw input_error(path, std::to_string(soup.invalid_faces) + " face(s) refer to vertices that do not exist");
-  if (soup.points.empty()) throw input_error(path, "no vertices");
+  const long long n = static_cast<long long>(mesh.points.size());
+  const long long invalid_faces = std::count_if(mesh.faces.begin(), mesh.faces.end(), [&](const std::vector<int>& f) {
+    return std::any_of(f.begin(), f.end(), [&](int v) { return v < 0 || v >= n; });
+  });
+  if (invalid_faces > 0)
+    throw input_error(path, std::to_string(invalid_faces) + " face(s) refer to vertices that do not exist");
+  if (mesh.points.empty()) throw input_error(path, "no vertices");
 
   ReadInfo read;
   int triangles = 0;
-  for (const auto& f : soup.faces) {
+  for (const auto& f : mesh.faces) {
     if (f.size() < 3) {
       ++read.rejected_faces;
       continue;
@@ -148,12 +157,12 @@ void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, 
     if (f.size() > 3) ++read.polygon_faces;
     triangles += static_cast<int>(f.size()) - 2;
   }
-  V.resize(static_cast<Eigen::Index>(soup.points.size()), 3);
-  for (size_t i = 0; i < soup.points.size(); ++i)
-    for (int c = 0; c < 3; ++c) V(static_cast<Eigen::Index>(i), c) = soup.points[i][c];
+  V.resize(static_cast<Eigen::Index>(mesh.points.size()), 3);
+  for (size_t i = 0; i < mesh.points.size(); ++i)
+    for (int c = 0; c < 3; ++c) V(static_cast<Eigen::Index>(i), c) = mesh.points[i][static_cast<size_t>(c)];
   F.resize(triangles, 3);
   int t = 0;
-  for (const auto& f : soup.faces)
+  for (const auto& f : mesh.faces)
     for (size_t k = 2; k < f.size(); ++k) F.row(t++) << f[0], f[k - 1], f[k];  // fan triangulation
   if (info) *info = read;
 }

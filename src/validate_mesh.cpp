@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <utility>
 
@@ -38,6 +39,14 @@ int count_duplicates(const Eigen::MatrixXd& V) {
 }
 
 }  // namespace
+
+Eigen::MatrixXd exactly_rescaled(const Eigen::MatrixXd& V, int* exponent) {
+  const double largest = V.size() > 0 ? V.cwiseAbs().maxCoeff() : 0.0;
+  int e = 0;
+  if (largest > 0 && std::isfinite(largest)) std::frexp(largest, &e);  // largest = m 2^e, m in [0.5, 1)
+  if (exponent) *exponent = e;
+  return e == 0 ? V : Eigen::MatrixXd(V.unaryExpr([e](double x) { return std::ldexp(x, -e); }));
+}
 
 double surface_area(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   double area = 0;
@@ -82,14 +91,17 @@ void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::Mat
                                     ", which does not exist");
   if (F.rows() == 0) throw input_error(file, "no faces");
 
+  // Areas are measured on V scaled by a power of two (exact), which neither overflow nor underflow.
+  int exponent = 0;
+  const Eigen::MatrixXd U = exactly_rescaled(V, &exponent);
   // A face is degenerate when it repeats a corner or its area is negligible at the mesh's scale.
-  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  const double diagonal = (U.colwise().maxCoeff() - U.colwise().minCoeff()).norm();
   const double tiny_area = 1e-14 * diagonal * diagonal;
   Eigen::MatrixXi kept(F.rows(), 3);
   int k = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
-    if (a == b || b == c || a == c || triangle_area(V, a, b, c) <= tiny_area) continue;
+    if (a == b || b == c || a == c || triangle_area(U, a, b, c) <= tiny_area) continue;
     kept.row(k++) = F.row(f);
   }
   info.degenerate_faces = static_cast<int>(F.rows()) - k;
@@ -99,7 +111,12 @@ void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::Mat
   Eigen::VectorXi labels;
   info.components = connected_components(info.vertices, F, labels);
   info.unreferenced_vertices = static_cast<int>((labels.array() < 0).count());
-  info.area = surface_area(V, F);
+  info.area = std::ldexp(surface_area(U, F), 2 * exponent);
+  if (!std::isfinite(info.area)) {
+    char largest[32];
+    std::snprintf(largest, sizeof largest, "%.3g", V.cwiseAbs().maxCoeff());
+    throw input_error(file, std::string("its surface area overflows double precision (coordinates up to ") + largest + ")");
+  }
   info.duplicate_vertices = count_duplicates(V);
   if (component_labels) *component_labels = std::move(labels);
 }

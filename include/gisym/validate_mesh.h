@@ -22,7 +22,8 @@ struct MeshInfo {
 // Returns the number of components.
 int connected_components(int num_vertices, const Eigen::MatrixXi& F, Eigen::VectorXi& labels);
 
-// Checks V, F for: finite coordinates, face indices in range, at least one non-degenerate face.
+// Checks V, F for: finite coordinates, face indices in range, at least one non-degenerate face,
+// a surface area within double precision (measured on exactly_rescaled(V): any scale works).
 // Drops degenerate faces from F (zero area relative to the mesh scale, or a repeated corner).
 // Throws gisym::Error (Input) naming `file` and the problem. Fills `info`, and `labels` (optional)
 // with the connected_components() labels of the kept faces.
@@ -37,6 +38,11 @@ void extract_component(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const
 // The label of the component with the largest area.
 int largest_component(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXi& labels,
                       int num_components);
+
+// V times the power of two 2^-e that brings its largest coordinate magnitude into [0.5, 1)
+// (e = 0 when V is empty, zero or not finite), and e in `exponent`: exact (the mesh's shape to the
+// last bit), and areas computed on it neither overflow nor underflow, at any scale.
+Eigen::MatrixXd exactly_rescaled(const Eigen::MatrixXd& V, int* exponent = nullptr);
 
 // Total area of the triangles F on V.
 double surface_area(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
