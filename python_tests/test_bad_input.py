@@ -218,6 +218,10 @@ def make_bad_input(kind, d):
         p = d / (kind + ".off")
         p.write_bytes(OFF_CASES[kind](V, F))
         return p
+    if kind in STL_CASES:
+        p = d / (kind + ".stl")
+        p.write_bytes(STL_CASES[kind](V, F))
+        return p
     if kind in OBJ_CASES:
         p = d / (kind + ".obj")
         p.write_bytes(OBJ_CASES[kind](V, F))
@@ -285,6 +289,19 @@ OFF_CASES = {
 }
 
 
+def _binary_stl(V, F, count=None, extra=b""):
+    rec = np.zeros(len(F), dtype=[("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
+    rec["corners"] = V[F]
+    return b"binary".ljust(80, b"\0") + np.uint32(len(F) if count is None else count).tobytes() + rec.tobytes() + extra
+
+
+STL_CASES = {
+    "stl_count_too_large": lambda V, F: _binary_stl(V, F, count=len(F) + 5),
+    "stl_trailing_bytes": lambda V, F: _binary_stl(V, F, extra=b"\0" * 7),
+    "stl_shorter_than_header": lambda V, F: b"\x01" * 40,
+}
+
+
 def _obj_text(V, F):
     return "".join("v %r %r %r\n" % tuple(map(float, p)) for p in V) + "".join("f %d %d %d\n" % tuple(f + 1) for f in F)
 
@@ -304,7 +321,7 @@ BAD_INPUTS = {
     "garbage_off": "not an OFF file",
     "garbage_ply": "not a PLY file",
     "garbage_obj": "no vertices",
-    "garbage_stl": "no vertices",
+    "garbage_stl": "binary STL header counts 2652194325 triangles (84 + 50 x 2652194325 = 132609716334 bytes), but the file has 4096 bytes",
     "truncated_off": "vertex 119 has 2 values, expected 3",
     "header_only_off": "truncated OFF header (no vertex and face counts)",
     "face_index_out_of_range": "face 5 refers to vertex 169, which does not exist",
@@ -337,6 +354,9 @@ BAD_INPUTS = {
     "off_binary_after_comment": "binary OFF: the header must be the first line, not a comment",
     "off_coordinate_beyond_double": "vertex 5 has a NaN or infinite coordinate",
     "off_area_overflows": "its surface area overflows double precision (coordinates up to 1e+160)",
+    "stl_count_too_large": "binary STL header counts 325 triangles (84 + 50 x 325 = 16334 bytes), but the file has 16084 bytes",
+    "stl_trailing_bytes": "binary STL header counts 320 triangles (84 + 50 x 320 = 16084 bytes), but the file has 16091 bytes",
+    "stl_shorter_than_header": "truncated binary STL: 40 bytes, less than its 84-byte header",
     "obj_vertex_not_a_number": "line 3: 'x-0.5257311121191336' is not a coordinate",
     "obj_vertex_two_values": "line 2: vertex 1 has 2 values, expected 3",
 }

@@ -469,4 +469,29 @@ void check_obj_file(const std::string& path, ScannedMesh& scanned) {
   }
 }
 
+void check_stl_file(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(static_cast<size_t>(std::min<std::uintmax_t>(file_size, 512)), '\0');
+  in.read(&head[0], static_cast<std::streamsize>(head.size()));
+  // OpenMesh reads a file as binary STL exactly when its size is 84 + 50 * (the header's count),
+  // else as ASCII; a binary header may begin with "solid" too, but no ASCII file holds a NUL.
+  std::uint32_t count = 0;
+  if (file_size >= 84) {
+    in.seekg(80);
+    unsigned char b[4];
+    in.read(reinterpret_cast<char*>(b), 4);
+    count = static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 |
+            static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24;
+    if (file_size == 84 + 50ull * count) return;
+  }
+  const size_t start = head.find_first_not_of(" \t\r\n");
+  const bool ascii = start != std::string::npos && head.compare(start, 5, "solid") == 0 && head.find('\0') == std::string::npos;
+  if (ascii) return;
+  if (file_size < 84)
+    throw input_error(path, "truncated binary STL: " + std::to_string(file_size) + " bytes, less than its 84-byte header");
+  throw input_error(path, "binary STL header counts " + std::to_string(count) + " triangles (84 + 50 x " +
+                              std::to_string(count) + " = " + std::to_string(84 + 50ull * count) + " bytes), but the file has " +
+                              std::to_string(file_size) + " bytes");
+}
+
 }  // namespace gisym

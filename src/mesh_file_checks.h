@@ -1,4 +1,4 @@
-// Internal to read_mesh: structural checks of OFF, PLY and OBJ files before OpenMesh reads them.
+// Internal to read_mesh: structural checks of OFF, PLY, OBJ and STL files before OpenMesh reads them.
 // OpenMesh's OFF and PLY readers trust the counts in a file (element counts, and the corner
 // count of each face): a lying count makes them loop forever or allocate gigabytes. These
 // checks walk the file once, bounding every count by the bytes that are really there, so that
@@ -43,5 +43,10 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size, ScannedMe
 // a vertex line ("v") lacks three finite coordinates. Fills `scanned.points`, one per "v" line
 // (OpenMesh skips those beyond float range, but its faces count every "v" line).
 void check_obj_file(const std::string& path, ScannedMesh& scanned);
+
+// Throws gisym::Error (Input) naming `path` when the STL file is neither ASCII ("solid" first,
+// no NUL byte in its first 512) nor binary of exactly 84 + 50 bytes per triangle of its header's
+// count (on which OpenMesh would read it as ASCII and find nothing).
+void check_stl_file(const std::string& path, std::uintmax_t file_size);
 
 }  // namespace gisym

@@ -122,6 +122,7 @@ void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, 
   if (ext == ".off") check_off_file(path, size, mesh);
   if (ext == ".ply") check_ply_file(path, size, mesh);
   if (ext == ".obj") check_obj_file(path, mesh);
+  if (ext == ".stl") check_stl_file(path, size);
   if (!mesh.has_faces) {
     SoupImporter importer;
     bool ok;
