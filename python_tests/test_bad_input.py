@@ -330,7 +330,7 @@ BAD_INPUTS = {
     "inf_coordinate": "vertex 4 has a NaN or infinite coordinate",
     "degenerate_only": "all 77 faces are degenerate (zero area)",
     "no_faces": "no faces",
-    "two_components": "has 2 connected components (use --largest-component",
+    "two_components": "has 2 connected components, the largest holding 97.5% of the area (use --largest-component",
     "tetrahedron": "has 4 usable vertices; at least 18 are needed for 15 eigenpairs",
     "ply_truncated_binary": "face 312: list 'vertex_indices' claims 3 values, more than the file holds",
     "ply_truncated_ascii": "line 483: list 'vertex_indices' announces more values than the line holds",
@@ -428,6 +428,18 @@ def write_two_components(path):
     F = np.vstack([Fs, big.F + len(Vs)])
     write_off(path, V, F)
     return len(Vs), big
+
+
+def test_stray_area_zero_refuses_a_stray_triangle(gisym_bin, tmp_path):
+    """--stray-area 0: even a floating triangle (0.05% of the area) is a second component."""
+    egg = shapes.two_symmetries(subdivisions=3)
+    mesh = tmp_path / "stray.off"
+    write_off(mesh, np.vstack([egg.V, [[5, 0, 0], [5.1, 0, 0], [5, 0.1, 0]]]),
+              np.vstack([egg.F, [[egg.n_vertices, egg.n_vertices + 1, egg.n_vertices + 2]]]))
+    res = run_gisym(["detect", mesh, "-o", tmp_path / "out", "--stray-area", "0"], cwd=tmp_path)
+    check_error(res, 3, must_name=mesh.name)
+    assert "has 2 connected components, the largest holding 100.0% of the area (use --largest-component" in res.stderr
+    assert listing(tmp_path) == ["stray.off"]
 
 
 def test_largest_component(gisym_bin, tmp_path):

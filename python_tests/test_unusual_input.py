@@ -206,3 +206,27 @@ def test_coordinates_in_double_precision(tmp_path, egg, egg_reference, fmt, tran
     mesh = tmp_path / ("egg" + ext)
     write(mesh, TRANSFORMS[transform](egg.V), egg.F)
     same_maps(run_file(tmp_path, mesh, "out", egg.n_vertices), egg_reference)
+
+
+def test_stray_triangle_beside_the_body(tmp_path, egg, egg_reference):
+    """A floating triangle (a scan's debris) before the egg: the egg is processed alone (the
+    triangle holds 0.05% of the area, below --stray-area 0.01), its maps are the egg's own, the
+    triangle maps to itself, and the report and one stderr line (also with --quiet) say so."""
+    stray = np.array([[5, 0, 0], [5.1, 0, 0], [5, 0.1, 0]])
+    mesh = tmp_path / "stray.off"
+    write_off(mesh, np.vstack([stray, egg.V]), np.vstack([[[0, 1, 2]], egg.F + 3]))
+    res = run_gisym(["detect", mesh, "-o", tmp_path / "out", "--quiet"], cwd=tmp_path, timeout=300)
+    assert res.returncode == 0, res.stderr
+    lines = res.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("gisym: note: %s: the largest of 2 components was processed" % mesh), lines
+    out = validate_outputs(tmp_path / "out", egg.n_vertices + 3)
+    m = out.report["mesh"]
+    assert m["components"] == 2 and m["used_largest_component"] is True and m["stray_components"] == 1
+    assert 0 < m["stray_area_share"] < 0.001
+    assert out.report["options"]["stray-area"] == 0.01
+    assert any("others being stray" in note and "3 vertices of the others map to themselves" in note
+               for note in out.report["notes"]), out.report["notes"]
+    assert len(out.maps) == len(egg_reference.maps)
+    for m, r in zip(out.maps, egg_reference.maps):
+        assert np.array_equal(m[:3], [0, 1, 2])
+        assert np.array_equal(m[3:] - 3, r)

@@ -100,13 +100,21 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   Eigen::MatrixXi F_all = F_in;
   Eigen::VectorXi labels;
   validate_mesh(path, V_in, F_all, report.mesh, &labels);
-  if (report.mesh.components > 1 && !o.largest_component)
-    throw input_error(path, "has " + std::to_string(report.mesh.components) +
-                                " connected components (use --largest-component to process the largest)");
   const int components = report.mesh.components;
   // From here on the mesh scaled by a power of two (exact), so that no area over- or underflows.
   const Eigen::MatrixXd V_scaled = exactly_rescaled(V_in);
-  const int keep = largest_component(V_scaled, F_all, labels, components);
+  double largest_share = 1;
+  const int keep = largest_component(V_scaled, F_all, labels, components, &largest_share);
+  if (components > 1 && !o.largest_component) {
+    report.stray_area_share = 1 - largest_share;
+    if (!(report.stray_area_share <= o.stray_area)) {
+      char share[16];
+      std::snprintf(share, sizeof share, "%.1f%%", 100 * largest_share);
+      throw input_error(path, "has " + std::to_string(components) + " connected components, the largest holding " + share +
+                                  " of the area (use --largest-component to process the largest)");
+    }
+    report.stray_components = components - 1;
+  }
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   Eigen::VectorXi to_input;

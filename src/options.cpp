@@ -134,6 +134,9 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  }},
       GISYM_FLAG("largest-component", largest_component,
                  "process the largest connected component; other vertices map to themselves"),
+      GISYM_REAL("stray-area", stray_area, 0, 0.5,
+                 "without --largest-component, the largest component is processed alone (the others map to "
+                 "themselves) when the others hold together at most this share of the area (0: never)"),
       OptionSpec{"max-memory", "SIZE",
                  "refuse a mesh whose estimated peak memory exceeds SIZE (500M, 8G; bytes without a suffix); "
                  "default: 80% of this machine's memory",

@@ -106,6 +106,19 @@ std::string gates(const DetectionResult& detection) {
 
 }  // namespace
 
+std::string largest_component_note(const DetectReport& r, const DetectOptions& options) {
+  if (!r.used_largest_component) return "";
+  const std::string others = std::to_string(r.mesh.vertices - r.used_vertices - r.mesh.unreferenced_vertices) +
+                             " vertices of the others map to themselves";
+  if (r.stray_components == 0)
+    return "the largest of " + std::to_string(r.mesh.components) + " components was processed; the " + others;
+  char share[64];
+  std::snprintf(share, sizeof share, "%.3g%% of the area, at most --stray-area %s", 100 * r.stray_area_share,
+                num(options.stray_area).c_str());
+  return "the largest of " + std::to_string(r.mesh.components) + " components was processed, the others being stray (" +
+         share + "); the " + others;
+}
+
 // What a user should know about how the input was processed, one sentence each.
 std::vector<std::string> notes(const DetectReport& r, const DetectOptions& options) {
   std::vector<std::string> out;
@@ -117,10 +130,7 @@ std::vector<std::string> notes(const DetectReport& r, const DetectOptions& optio
   if (r.mesh.duplicate_vertices > 0)
     out.push_back(std::to_string(r.mesh.duplicate_vertices) +
                   " vertices repeat the position of an earlier vertex; they were kept as separate vertices");
-  if (r.used_largest_component)
-    out.push_back("the largest of " + std::to_string(r.mesh.components) + " components was processed; the " +
-                  std::to_string(r.mesh.vertices - r.used_vertices - r.mesh.unreferenced_vertices) +
-                  " vertices of the others map to themselves");
+  if (r.used_largest_component) out.push_back(largest_component_note(r, options));
   if (r.solved_vertices < r.used_vertices)
     out.push_back("solved on a simplification of the mesh to " + std::to_string(r.solved_vertices) + " of its " +
                   std::to_string(r.used_vertices) +
@@ -156,6 +166,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     << ", \"degenerate_faces\": " << r.mesh.degenerate_faces << ", \"unreferenced_vertices\": " << r.mesh.unreferenced_vertices
     << ", \"duplicate_vertices\": " << r.mesh.duplicate_vertices
     << ", \"used_vertices\": " << r.used_vertices << ", \"used_largest_component\": " << boolean(r.used_largest_component)
+    << ", \"stray_components\": " << r.stray_components << ", \"stray_area_share\": " << num(r.stray_area_share)
     << ", \"solved_vertices\": " << r.solved_vertices << "},\n";
   j << "  \"options\": {";
   bool first = true;

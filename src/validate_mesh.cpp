@@ -122,10 +122,12 @@ void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::Mat
 }
 
 int largest_component(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXi& labels,
-                      int num_components) {
+                      int num_components, double* share) {
   std::vector<double> area(num_components, 0.0);
   for (Eigen::Index f = 0; f < F.rows(); ++f) area[labels[F(f, 0)]] += triangle_area(V, F(f, 0), F(f, 1), F(f, 2));
-  return static_cast<int>(std::max_element(area.begin(), area.end()) - area.begin());
+  const auto largest = std::max_element(area.begin(), area.end());
+  if (share) *share = *largest / std::accumulate(area.begin(), area.end(), 0.0);
+  return static_cast<int>(largest - area.begin());
 }
 
 void extract_component(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXi& labels,

@@ -82,8 +82,13 @@ struct DetectOptions {
   // ... to this many target vertices (among the `samples` too).
   int distortion_targets = 500;
   // On a mesh of several connected components, use the largest (by area) and map the other
-  // vertices to themselves; without it such a mesh is refused.
+  // vertices to themselves; without it such a mesh is refused ...
   bool largest_component = false;
+  // ... unless the others hold together at most this share of the area: stray triangles of a scan,
+  // processed so anyway (0: never). The meshes of ../shared/data with several components keep
+  // parts that matter at 0.01: suzanne's eyes (the largest holds 94.4%), ogre's 44 parts (89.3%),
+  // blobby_3cc's three blobs (45.5%); a floating triangle beside a body holds far less than 1%.
+  double stray_area = 0.01;
   // The maps are refined in the first this many eigenfunctions (the constant one included);
   // 0 or 1: no refinement, the paper's nearest-neighbour maps.
   int refine_basis = 60;
@@ -151,6 +156,8 @@ struct DetectReport {
   int used_vertices = 0;            // vertices in the processed component
   int solved_vertices = 0;          // ... and in the mesh solved on: its simplification (solve_vertices), or itself
   bool used_largest_component = false;
+  int stray_components = 0;         // components left out as stray (DetectOptions::stray_area), 0 with --largest-component
+  double stray_area_share = 0;      // the share of the area all components but the largest hold
   int threads = 1;                  // the threads the parallel stages could use (DetectOptions::threads resolved)
   Eigen::VectorXd eigenvalues;      // of the area-1 mesh, ascending, the constant one first
   MemoryEstimate memory;

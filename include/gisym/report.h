@@ -11,6 +11,10 @@ namespace gisym {
 // The report as JSON text (see README.md, "Output formats").
 std::string report_json(const DetectReport& report, const DetectOptions& options);
 
+// The note on the components left out (DetectReport::used_largest_component; "" without), which
+// the report's notes hold and the command line prints when they were stray.
+std::string largest_component_note(const DetectReport& report, const DetectOptions& options);
+
 // What `gisym eval --json` prints (see README.md, "gisym eval").
 std::string evaluation_json(const Evaluation& evaluation);
 

@@ -35,9 +35,10 @@ void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::Mat
 void extract_component(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXi& labels,
                        int label, Eigen::MatrixXd& Vc, Eigen::MatrixXi& Fc, Eigen::VectorXi& to_input);
 
-// The label of the component with the largest area.
+// The label of the component with the largest area, and (optional) the share of the total area
+// it holds.
 int largest_component(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXi& labels,
-                      int num_components);
+                      int num_components, double* share = nullptr);
 
 // V times the power of two 2^-e that brings its largest coordinate magnitude into [0.5, 1)
 // (e = 0 when V is empty, zero or not finite), and e in `exponent`: exact (the mesh's shape to the

@@ -100,6 +100,8 @@ size_t detect_one(const std::string& mesh, const std::string& out_dir, const gis
   gisym::Detector detector(options);
   if (!quiet) detector.set_progress([](const std::string& m) { std::cerr << "gisym: " << m << std::endl; });
   const gisym::DetectReport report = detector.run(mesh);
+  // Left out without being asked (--stray-area): said even with --quiet.
+  if (report.stray_components > 0) std::cerr << "gisym: note: " << mesh << ": " << gisym::largest_component_note(report, options) << std::endl;
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   if (options.colored) gisym::read_mesh(mesh, V, F);  // the PLY shows the mesh as read
