@@ -1,8 +1,10 @@
-"""Batch mode (several meshes, --list) and --max-memory."""
+"""Batch mode (several meshes, --list), --max-memory, interrupted and concurrent runs."""
 import json
 import os
 import re
+import signal
 import subprocess
+import time
 
 import numpy as np
 import pytest
@@ -169,3 +171,104 @@ def test_estimate_is_close_to_the_measured_peak(gisym_bin, tmp_path):
         estimate = json.loads((out / "report.json").read_text())["memory"]["estimate"]
         assert 0.6 < estimate / measured < 2.0, "%s: estimate %.1f MiB, measured %.1f MiB" % (
             lap, estimate / 2**20, measured / 2**20)
+
+
+# --------------------------------------------------------------------------- interrupted and concurrent runs
+
+
+def tree(d):
+    """Every path under d with the bytes of each file."""
+    return {str(p.relative_to(d)): (p.read_bytes() if p.is_file() else None) for p in sorted(d.rglob("*"))}
+
+
+@pytest.mark.parametrize("out_dir", ["absent", "empty", "earlier_outputs"])
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_interrupted_run_leaves_nothing(gisym_bin, tmp_path, sig, out_dir):
+    """SIGINT or SIGTERM during a run (here after its Laplacian began, on a 2562-vertex egg
+    that takes seconds) ends it by the signal and leaves the files as they were: no -o DIR
+    created, a DIR created empty still empty, an earlier run's outputs untouched, and no
+    temporary file anywhere."""
+    egg = shapes.two_symmetries(subdivisions=4)
+    write_off(tmp_path / "egg.off", egg.V, egg.F)
+    out = tmp_path / "out"
+    if out_dir != "absent":
+        out.mkdir()
+    if out_dir == "earlier_outputs":
+        (out / "report.json").write_text('{"status": "ok"}\n')
+        (out / "symmetry-0.txt").write_text("# gisym symmetry map\n0\n")
+    before = tree(tmp_path)
+    proc = subprocess.Popen([str(gisym_bin), "detect", tmp_path / "egg.off", "-o", out], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=child_env())
+    for line in proc.stderr:
+        if line.startswith("gisym: Laplacian"):
+            break
+    else:
+        pytest.fail("the run ended before its Laplacian (exit %s)" % proc.wait())
+    proc.send_signal(sig)
+    proc.communicate(timeout=60)
+    assert proc.returncode == -sig, "exit %s, expected the signal %d" % (proc.returncode, sig)
+    assert tree(tmp_path) == before
+
+
+def test_concurrent_runs_into_one_dir_leave_one_complete_output(gisym_bin, tmp_path, egg):
+    """Two runs on different meshes (642 and 645 vertices) into the same -o DIR at once, three
+    times: DIR ends with exactly one run's outputs, complete (each commit holds a lock on DIR)."""
+    write_off(tmp_path / "a.off", egg.V, egg.F)
+    write_off(tmp_path / "b.off", np.vstack([egg.V, [[5, 0, 0], [5.1, 0, 0], [5, 0.1, 0]]]),
+              np.vstack([egg.F, [[egg.n_vertices, egg.n_vertices + 1, egg.n_vertices + 2]]]))
+    out = tmp_path / "out"
+    for _ in range(3):
+        procs = [subprocess.Popen([str(gisym_bin), "detect", tmp_path / m, "-o", out, "--quiet"], cwd=tmp_path,
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=child_env())
+                 for m in ("a.off", "b.off")]
+        for p in procs:
+            p.communicate(timeout=300)
+            assert p.returncode == 0
+        with open(out / "report.json") as fh:
+            report = json.load(fh)
+        n = report["mesh"]["vertices"]
+        assert report["mesh"]["path"] in (str(tmp_path / "a.off"), str(tmp_path / "b.off"))
+        result = validate_outputs(out, n)
+        assert len(result.maps) == len(report["symmetries"]) > 0
+        for header, m in zip(result.headers, result.maps):
+            assert header["mesh"] == report["mesh"]["path"] and len(m) == n
+        names = sorted(p.name for p in out.iterdir())
+        assert names == sorted(["report.json"] + ["symmetry-%d.txt" % k for k in range(len(result.maps))]), names
+
+
+def test_interrupt_during_the_commit_waits_for_it(gisym_bin, tmp_path, egg):
+    """The commit into DIR waits for the lock on DIR, which the test holds; a SIGINT then
+    (seen in /proc/locks: the run waits for the lock) ends the run only once its commit is done:
+    DIR holds its complete outputs and no temporary file, and the exit is by the signal."""
+    import fcntl
+
+    write_off(tmp_path / "egg.off", egg.V, egg.F)
+    out = tmp_path / "out"
+    out.mkdir()
+    fd = os.open(out, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        proc = subprocess.Popen([str(gisym_bin), "detect", tmp_path / "egg.off", "-o", out, "--quiet"], cwd=tmp_path,
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=child_env())
+
+        def waiting():
+            with open("/proc/locks") as fh:
+                return any("->" in line and " %d " % proc.pid in line for line in fh)
+
+        for _ in range(1200):
+            if waiting() or proc.poll() is not None:
+                break
+            time.sleep(0.1)
+        assert waiting(), "the run did not wait for the lock on its output directory (exit %s)" % proc.poll()
+        proc.send_signal(signal.SIGINT)
+        time.sleep(0.5)
+        assert proc.poll() is None, "the interrupt ended the run inside its commit"
+        assert os.listdir(out) == []
+    finally:
+        os.close(fd)  # releases the lock
+    proc.communicate(timeout=60)
+    assert proc.returncode == -signal.SIGINT
+    result = validate_outputs(out, egg.n_vertices)
+    assert result.maps
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        ["report.json"] + ["symmetry-%d.txt" % k for k in range(len(result.maps))])

@@ -1,12 +1,16 @@
 #include "gisym/report.h"
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include "gisym/error.h"
@@ -57,13 +61,57 @@ std::string boolean(bool b) { return b ? "true" : "false"; }
 // Candidate::orientation in words.
 std::string orientation_word(int sign) { return sign < 0 ? "reflection" : sign > 0 ? "rotation" : "not compared"; }
 
+// Set while write_outputs() commits; an interrupt then waits for the commit (interrupted()).
+std::atomic<bool> committing{false};
+std::atomic<int> pending_signal{0};
+
+// Ends the process by `sig` as if no handler were installed: its exit status says so.
+void end_by(int sig) {
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void interrupted(int sig) {
+  if (committing.load()) pending_signal.store(sig);
+  else end_by(sig);
+}
+
+// While one exists, an interrupt waits for its end (see install_interrupt_handlers()).
+class HoldInterrupts {
+ public:
+  HoldInterrupts() { committing.store(true); }
+  ~HoldInterrupts() {
+    committing.store(false);
+    if (const int sig = pending_signal.exchange(0)) end_by(sig);
+  }
+  HoldInterrupts(const HoldInterrupts&) = delete;
+  HoldInterrupts& operator=(const HoldInterrupts&) = delete;
+};
+
+// An exclusive flock on a directory while it exists: other gisym processes wait to commit there.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const std::string& dir) : fd_(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ >= 0) ::flock(fd_, LOCK_EX);
+  }
+  ~DirectoryLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  const int fd_;
+};
+
 // Writes every file under a temporary name first, then renames them all: an I/O failure leaves
 // no half-written file under a final name.
 void write_all(const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
   std::vector<std::filesystem::path> written;
   std::error_code ec;
+  const std::string suffix = ".tmp-" + std::to_string(::getpid());
   for (const auto& [file, text] : files) {
-    const std::filesystem::path tmp = file.string() + ".tmp";
+    const std::filesystem::path tmp = file.string() + suffix;
     std::ofstream out(tmp, std::ios::binary);
     out << text;
     out.close();
@@ -74,7 +122,7 @@ void write_all(const std::vector<std::pair<std::filesystem::path, std::string>>&
     }
   }
   for (const auto& [file, text] : files) {
-    std::filesystem::rename(file.string() + ".tmp", file, ec);
+    std::filesystem::rename(file.string() + suffix, file, ec);
     if (ec) throw computation_error("write", "cannot rename to " + file.string() + ": " + ec.message());
   }
 }
@@ -259,14 +307,19 @@ void check_output_dir(const std::string& dir) {
     throw computation_error("write", "cannot create output directory " + dir);
 }
 
+void install_interrupt_handlers() {
+  struct sigaction action {};
+  action.sa_handler = interrupted;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &action, nullptr);
+}
+
 void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options,
                    const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   namespace fs = std::filesystem;
   if (options.colored && V.rows() != report.mesh.vertices)
     throw computation_error("write", "the coloured PLY needs the mesh's " + std::to_string(report.mesh.vertices) + " vertices");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw computation_error("write", "cannot create output directory " + dir);
   std::vector<std::pair<fs::path, std::string>> files;
   for (size_t k = 0; k < report.symmetries.size(); ++k) {
     const Symmetry& s = report.symmetries[k];
@@ -284,6 +337,13 @@ void write_outputs(const std::string& dir, const DetectReport& report, const Det
                                      "gisym symmetry " + std::to_string(k) + ": a vertex and its image share a colour"));
   }
   files.emplace_back(fs::path(dir) / "report.json", report_json(report, options));
+  std::error_code ec;
+  // The commit, from creating the directory to removing stale maps: no interrupt lands inside it,
+  // and no other gisym process commits to the same directory at once.
+  const HoldInterrupts hold;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw computation_error("write", "cannot create output directory " + dir);
+  const DirectoryLock lock(dir);
   write_all(files);
   // Maps left by an earlier run that found more symmetries, or pictures of other maps, would mislead.
   if (!options.colored)

@@ -20,12 +20,19 @@ std::string evaluation_json(const Evaluation& evaluation);
 
 // Writes report.json and symmetry-<k>.txt into `dir` (created if missing). Each file is written
 // to a temporary name and renamed, and stale symmetry-*.txt files from earlier runs are removed
-// only after the new files are in place, so a failed run never leaves a half-written file.
+// only after the new files are in place, so a failed run never leaves a half-written file. The
+// whole commit holds an exclusive flock on `dir` (concurrent runs into it commit one after the
+// other: the last one's outputs remain, complete) and holds off interrupts (below).
 // Throws gisym::Error (Computation, stage "write") on I/O failure.
 // With options.colored, also symmetry-<k>.ply (ASCII PLY: V, F and the symmetry_colors() of
 // each map), which needs the mesh as read: V (#V x 3) and F.
 void write_outputs(const std::string& dir, const DetectReport& report, const DetectOptions& options,
                    const Eigen::MatrixXd& V = {}, const Eigen::MatrixXi& F = {});
+
+// Makes SIGINT, SIGTERM and SIGHUP end the process at once (by the signal, as without a
+// handler), except during write_outputs()'s commit, which they end after it: a run interrupted
+// leaves its complete outputs or none, and no temporary file. For a program's main().
+void install_interrupt_handlers();
 
 // Before a run: throws what write_outputs() would (Computation, stage "write") when `dir` clearly
 // cannot be created or written to (a file at it or on its path, or its nearest existing

@@ -293,6 +293,7 @@ int eval(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gisym::install_interrupt_handlers();
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (args.empty()) throw UsageError{"no command (usage: gisym detect MESH [-o DIR] [options]; see gisym --help)"};
