@@ -210,22 +210,11 @@ def make_bad_input(kind, d):
         p = d / "tetra.off"
         p.write_text(off_text(TETRA_V, TETRA_F))
         return p
-    if kind in PLY_CASES:
-        p = d / (kind + ".ply")
-        p.write_bytes(PLY_CASES[kind](V, F))
-        return p
-    if kind in OFF_CASES:
-        p = d / (kind + ".off")
-        p.write_bytes(OFF_CASES[kind](V, F))
-        return p
-    if kind in STL_CASES:
-        p = d / (kind + ".stl")
-        p.write_bytes(STL_CASES[kind](V, F))
-        return p
-    if kind in OBJ_CASES:
-        p = d / (kind + ".obj")
-        p.write_bytes(OBJ_CASES[kind](V, F))
-        return p
+    for ext, cases in ((".ply", PLY_CASES), (".off", OFF_CASES), (".stl", STL_CASES), (".obj", OBJ_CASES)):
+        if kind in cases:
+            p = d / (kind + ext)
+            p.write_bytes(cases[kind](V, F))
+            return p
     raise KeyError(kind)
 
 
