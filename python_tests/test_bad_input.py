@@ -210,14 +210,11 @@ def make_bad_input(kind, d):
         p = d / "tetra.off"
         p.write_text(off_text(TETRA_V, TETRA_F))
         return p
-    if kind in PLY_CASES:
-        p = d / (kind + ".ply")
-        p.write_bytes(PLY_CASES[kind](V, F))
-        return p
-    if kind in OFF_CASES:
-        p = d / (kind + ".off")
-        p.write_bytes(OFF_CASES[kind](V, F))
-        return p
+    for ext, cases in ((".ply", PLY_CASES), (".off", OFF_CASES), (".stl", STL_CASES), (".obj", OBJ_CASES)):
+        if kind in cases:
+            p = d / (kind + ext)
+            p.write_bytes(cases[kind](V, F))
+            return p
     raise KeyError(kind)
 
 
@@ -274,6 +271,33 @@ OFF_CASES = {
     "off_face_corner_count_huge": lambda V, F: off_text(V, F).replace("\n3 ", "\n100000000 ", 1).encode(),
     "off_binary_counts_huge": lambda V, F: _binary_off(V, F, n_v=900000000, n_f=900000000),
     "off_binary_truncated": lambda V, F: _binary_off(V, F)[:-10],
+    "off_binary_after_comment": lambda V, F: b"# a comment\n" + _binary_off(V, F),
+    "off_coordinate_beyond_double": lambda V, F: off_text(V, F).replace("\n", "\n1e400 ", 7)
+                                                                 .replace("\n1e400 ", "\n", 6).encode(),
+    "off_area_overflows": lambda V, F: off_text(V * 1e160, F).encode(),
+}
+
+
+def _binary_stl(V, F, count=None, extra=b""):
+    rec = np.zeros(len(F), dtype=[("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
+    rec["corners"] = V[F]
+    return b"binary".ljust(80, b"\0") + np.uint32(len(F) if count is None else count).tobytes() + rec.tobytes() + extra
+
+
+STL_CASES = {
+    "stl_count_too_large": lambda V, F: _binary_stl(V, F, count=len(F) + 5),
+    "stl_trailing_bytes": lambda V, F: _binary_stl(V, F, extra=b"\0" * 7),
+    "stl_shorter_than_header": lambda V, F: b"\x01" * 40,
+}
+
+
+def _obj_text(V, F):
+    return "".join("v %r %r %r\n" % tuple(map(float, p)) for p in V) + "".join("f %d %d %d\n" % tuple(f + 1) for f in F)
+
+
+OBJ_CASES = {
+    "obj_vertex_not_a_number": lambda V, F: _obj_text(V, F).replace("v ", "v x", 3).replace("v x", "v ", 2).encode(),
+    "obj_vertex_two_values": lambda V, F: _obj_text(V, F).replace("\nv ", "\nv 1 2 #", 1).encode(),
 }
 
 # Every refused input and the problem its one-line error must state.
@@ -286,7 +310,7 @@ BAD_INPUTS = {
     "garbage_off": "not an OFF file",
     "garbage_ply": "not a PLY file",
     "garbage_obj": "no vertices",
-    "garbage_stl": "no vertices",
+    "garbage_stl": "binary STL header counts 2652194325 triangles (84 + 50 x 2652194325 = 132609716334 bytes), but the file has 4096 bytes",
     "truncated_off": "vertex 119 has 2 values, expected 3",
     "header_only_off": "truncated OFF header (no vertex and face counts)",
     "face_index_out_of_range": "face 5 refers to vertex 169, which does not exist",
@@ -295,7 +319,7 @@ BAD_INPUTS = {
     "inf_coordinate": "vertex 4 has a NaN or infinite coordinate",
     "degenerate_only": "all 77 faces are degenerate (zero area)",
     "no_faces": "no faces",
-    "two_components": "has 2 connected components (use --largest-component",
+    "two_components": "has 2 connected components, the largest holding 97.5% of the area (use --largest-component",
     "tetrahedron": "has 4 usable vertices; at least 18 are needed for 15 eigenpairs",
     "ply_truncated_binary": "face 312: list 'vertex_indices' claims 3 values, more than the file holds",
     "ply_truncated_ascii": "line 483: list 'vertex_indices' announces more values than the line holds",
@@ -316,6 +340,14 @@ BAD_INPUTS = {
     "off_face_corner_count_huge": "face 0 announces '100000000' corners but lists 3 values",
     "off_binary_counts_huge": "binary OFF header claims 900000000 vertices and 900000000 faces",
     "off_binary_truncated": "the file ends inside face 319 (truncated, or its corner count 3 is wrong)",
+    "off_binary_after_comment": "binary OFF: the header must be the first line, not a comment",
+    "off_coordinate_beyond_double": "vertex 5 has a NaN or infinite coordinate",
+    "off_area_overflows": "its surface area overflows double precision (coordinates up to 1e+160)",
+    "stl_count_too_large": "binary STL header counts 325 triangles (84 + 50 x 325 = 16334 bytes), but the file has 16084 bytes",
+    "stl_trailing_bytes": "binary STL header counts 320 triangles (84 + 50 x 320 = 16084 bytes), but the file has 16091 bytes",
+    "stl_shorter_than_header": "truncated binary STL: 40 bytes, less than its 84-byte header",
+    "obj_vertex_not_a_number": "line 3: 'x-0.5257311121191336' is not a coordinate",
+    "obj_vertex_two_values": "line 2: vertex 1 has 2 values, expected 3",
 }
 
 
@@ -385,6 +417,18 @@ def write_two_components(path):
     F = np.vstack([Fs, big.F + len(Vs)])
     write_off(path, V, F)
     return len(Vs), big
+
+
+def test_stray_area_zero_refuses_a_stray_triangle(gisym_bin, tmp_path):
+    """--stray-area 0: even a floating triangle (0.05% of the area) is a second component."""
+    egg = shapes.two_symmetries(subdivisions=3)
+    mesh = tmp_path / "stray.off"
+    write_off(mesh, np.vstack([egg.V, [[5, 0, 0], [5.1, 0, 0], [5, 0.1, 0]]]),
+              np.vstack([egg.F, [[egg.n_vertices, egg.n_vertices + 1, egg.n_vertices + 2]]]))
+    res = run_gisym(["detect", mesh, "-o", tmp_path / "out", "--stray-area", "0"], cwd=tmp_path)
+    check_error(res, 3, must_name=mesh.name)
+    assert "has 2 connected components, the largest holding 100.0% of the area (use --largest-component" in res.stderr
+    assert listing(tmp_path) == ["stray.off"]
 
 
 def test_largest_component(gisym_bin, tmp_path):
