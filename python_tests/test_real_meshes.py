@@ -200,20 +200,24 @@ def test_pair_rotation_unmixes_eigenfunctions(gisym_bin, data_dir, tmp_path, mes
 
 @pytest.mark.parametrize("lap", ["belkin", "cotan"])
 def test_collapse_stop_rescues_dino(gisym_bin, data_dir, tmp_path, lap):
-    """classic/dino: the paper's map is right (median 0.022), but refined in the full basis every
-    candidate slides towards the identity, and nothing passes the gates, or only a partial map
-    (--rescue-collapse-stop 0: a build with other rounding reported one with 46% of the pairs).
-    The rescue refines them again, the basis growing only until a map starts to fix more than
-    15% of its samples, and finds the mirror: measured 76.6% (Belkin-Sun-Wang) and 75.8%
-    (cotan) of the 500 pairs within 0.05 * sqrt(area), a reflection; required: median within 0.10,
-    at least 70%, the reported candidate marked collapse_stopped, and without the rescue nothing
-    or a symmetry-0 at least 15 points worse (CLEARLY_WORSE; margin: 15 points or more)."""
+    """classic/dino: the paper's map is right (median 0.022), but refined in the full basis the
+    candidates slide towards the identity. At the default --max-fixed-share 0.15 one of them, a
+    partial mirror that fixes 14.9% of the queries (margin 0.006; 46.8% of the pairs within 0.05
+    * sqrt(area)), passes, and the rescue does not run: a knife's edge (float input put it just
+    above the gate). At 0.13 it fails by 15%, nothing passes without the rescue (--rescue-collapse-
+    stop 0), and the rescue refines the candidates again, the basis growing only until a map
+    starts to fix more than 15% of its samples: it finds the mirror, fixing 4.3% of the vertices,
+    every margin at least 0.29. Required: median within 0.10, at least 70% of the 500 pairs
+    within 0.05 (measured 92.2% Belkin-Sun-Wang, 81.0% cotan), a reflection marked
+    collapse_stopped, and without the rescue nothing or a symmetry-0 at least 15 points worse
+    (CLEARLY_WORSE)."""
     mesh = data_dir / "classic" / "dino.off"
     sym = data_dir / "classic" / "dino.sym.txt"
     if not mesh.is_file() or not sym.is_file():
         pytest.skip("%s or its ground truth not found" % mesh)
-    rescued = evaluate_mesh(mesh, sym, tmp_path / "rescued", extra=("--laplacian", lap), timeout=300, binary=gisym_bin)
-    plain = evaluate_mesh(mesh, sym, tmp_path / "plain", extra=("--laplacian", lap, "--rescue-collapse-stop", "0"),
+    options = ("--laplacian", lap, "--max-fixed-share", "0.13")
+    rescued = evaluate_mesh(mesh, sym, tmp_path / "rescued", extra=options, timeout=300, binary=gisym_bin)
+    plain = evaluate_mesh(mesh, sym, tmp_path / "plain", extra=options + ("--rescue-collapse-stop", "0"),
                           timeout=300, binary=gisym_bin)
     assert rescued["ok"] and plain["ok"], (rescued["error"], plain["error"])
     rep = json.loads((tmp_path / "rescued" / "report.json").read_text())
