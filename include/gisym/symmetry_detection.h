@@ -125,8 +125,9 @@ struct Candidate {
 // How far a reported symmetry passed each gate, as a share of the gate's threshold, named by its
 // option: (threshold - value) / threshold for a max-, (value - threshold) / threshold for a min-
 // gate (max-retention-gap: the retention against the best's less the gap); "next-candidate":
-// how far its ranking value is ahead of the next candidate's, as a share of its own. Below 0.1:
-// another CPU's rounding or a small change of the mesh may change the answer.
+// how far its ranking value is ahead of the next candidate's, as a share of its own (negative
+// where that candidate's is higher but it failed a gate). Below 0.1: a small change of the mesh
+// (or another build's rounding) may change the answer.
 using GateMargins = std::vector<std::pair<std::string, double>>;
 
 struct DetectionResult {
