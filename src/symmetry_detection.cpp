@@ -498,6 +498,10 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     }
   };
   auto current = [&]() { return refining ? ranked(refined) : pool_list(); };
+  // The retention the max_retention_gap counts from: the first ranked candidate's.
+  auto best_retention = [&]() {
+    return refining && !result.candidates.empty() ? result.candidates.front().retention : 0.0;
+  };
   // The best distinct candidates refined, the compositions of the good ones (the paper's Female:
   // left-right, front-back and their composition; those of partial ones may be symmetries too),
   // then the symmetries picked: refined ones within max_retention_gap of the first's retention
@@ -525,7 +529,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
       }
     if (refining) refine(compositions, refinement);
     result.candidates = current();
-    const double best = refining && !result.candidates.empty() ? result.candidates.front().retention : 0;
+    const double best = best_retention();
     result.symmetries = distinct(result.candidates, options.max_symmetries, [&](const Candidate& c) {
       return eligible(c) && (!refining || c.retention >= best - options.max_retention_gap);
     }, true);
@@ -568,7 +572,6 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     for (const int s : result.symmetries) other = other && !scorer.same_symmetry(result.candidates[static_cast<size_t>(s)], c);
     if (other) runner_up = static_cast<int>(k);
   }
-  const double best_retention = refining && !result.candidates.empty() ? result.candidates.front().retention : 0;
   for (size_t r = 0; r < result.symmetries.size(); ++r) {
     const int k = result.symmetries[r];
     const Candidate& c = result.candidates[static_cast<size_t>(k)];
@@ -577,7 +580,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     m.emplace_back("max-fixed-share", relative_margin(options.max_fixed_share - c.fixed, options.max_fixed_share));
     if (refining) {
       m.emplace_back("min-retention", relative_margin(c.retention - options.min_retention, options.min_retention));
-      const double lowest = best_retention - options.max_retention_gap;
+      const double lowest = best_retention() - options.max_retention_gap;
       m.emplace_back("max-retention-gap", relative_margin(c.retention - lowest, lowest));
     }
     if (measured) m.emplace_back("max-distortion", relative_margin(options.max_distortion - c.distortion, options.max_distortion));
