@@ -22,7 +22,7 @@ struct MapRefinementOptions {
   // ... by this many per round, up to every column of the basis (8 took 15% off a 5k mesh's
   // detect, but lost TOSCA-5k pairs within 0.05 sqrt(area): 90.7 -> 88.8% under Belkin-Sun-Wang).
   int step = 5;
-  // The rounds run on this many (evenly strided) vertices; only the last one maps every vertex.
+  // The rounds run on this many vertices (see refine_symmetry_map()); only the last one maps every vertex.
   int samples = 2000;
   // The map of every vertex is found in dozens of dimensions, where exact kd-tree search is slow:
   // its kd-tree's answers may be up to (1 + this) times farther than the nearest (0: exact),
