@@ -64,7 +64,6 @@ add_library(gisym SHARED
   src/mesh_file_checks.cpp
   src/validate_mesh.cpp
   src/simplify_mesh.cpp
-  src/vertex_order.cpp
   src/memory_estimate.cpp
   src/edge_graph.cpp
   src/laplacian.cpp

@@ -18,7 +18,6 @@
 #include "gisym/parallel.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/simplify_mesh.h"
-#include "gisym/vertex_order.h"
 
 namespace gisym {
 namespace {
@@ -232,16 +231,15 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   Eigen::MatrixXd s = restricted_signature(report.eigenvalues, evecs, report.signature);
   timer.done("signature");
 
-  // 5. Detection, on a subsample of the vertices (all of them up to search_points), the first
-  // of an order that does not depend on their numbering: its sums run over 2000
-  // queries and its refinement over 1000, so a finer point set only slows the nearest-neighbour
-  // searches. What it finds, sign sequences and functional maps, applies to every vertex.
+  // 5. Detection, on an evenly strided subsample of the vertices (all of them up to
+  // search_points): its sums run over 2000 queries and its refinement over 1000, so a finer
+  // point set only slows the nearest-neighbour searches. What it finds, sign sequences and
+  // functional maps, applies to every vertex.
   progress("detection: d = " + std::to_string(s.cols()));
-  const std::vector<int> order = intrinsic_vertex_order(V, F);
-  const std::vector<int> points = leading(order, o.search_points);
+  const std::vector<int> points = sample_vertices(n, o.search_points);
   auto rows_at = [&](const Eigen::MatrixXd& X) { return Eigen::MatrixXd(X(points, Eigen::all)); };
   const Eigen::VectorXd point_areas = A(points);
-  const std::vector<int> queries = leading_positions(static_cast<int>(points.size()), o.samples);  // positions in `points`
+  const std::vector<int> queries = sample_vertices(static_cast<int>(points.size()), o.samples);  // positions in `points`
   // 4b. Pairs of coordinates whose eigenfunctions mix, rotated (tested among the queries).
   report.pair_rotations = mixed_pair_rotations(rows_at(s), report.eigenvalues(report.signature), point_areas, queries,
                                                o.detection.negative_threshold, o.pair_rotation);
@@ -274,7 +272,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   // instance, so its distance fields serve the reported maps too.
   auto among_queries = [&](int count) {
     std::vector<int> picked;
-    for (const int r : leading_positions(static_cast<int>(queries.size()), count))
+    for (const int r : sample_vertices(static_cast<int>(queries.size()), count))
       picked.push_back(query_vertices[static_cast<size_t>(r)]);
     return picked;
   };
@@ -342,7 +340,7 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
       rounds.samples = o.final_samples;
       rounds.projection = o.final_projection;
       if (c.collapse_stopped) rounds.collapse_stop = o.detection.rescue_collapse_stop;
-      local = refine_symmetry_map(final_basis, A, geodesic.graph(), order, local, rounds, {&orientation, c.orientation});
+      local = refine_symmetry_map(final_basis, A, geodesic.graph(), local, rounds, {&orientation, c.orientation});
     }
     if (o.distortion_sources > 0) sym.distortion = geodesic(local);  // on the mesh solved on
     if (simplified) {

@@ -9,7 +9,6 @@
 #include "gisym/nearest_neighbors.h"
 #include "gisym/parallel.h"
 #include "gisym/symmetry_detection.h"
-#include "gisym/vertex_order.h"
 
 namespace gisym {
 namespace {
@@ -178,9 +177,9 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
 }
 
 Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const EdgeGraph& graph,
-                                    const std::vector<int>& vertex_order, const Eigen::VectorXi& map,
-                                    const MapRefinementOptions& options, const Orientation& orientation) {
-  const std::vector<int> on = leading(vertex_order, options.samples);
+                                    const Eigen::VectorXi& map, const MapRefinementOptions& options,
+                                    const Orientation& orientation) {
+  const std::vector<int> on = sample_vertices(static_cast<int>(basis.rows()), options.samples);
   Eigen::VectorXi image(static_cast<Eigen::Index>(on.size()));
   for (size_t r = 0; r < on.size(); ++r) image[static_cast<Eigen::Index>(r)] = map[on[r]];
   // A C stopped before the map collapses (options.collapse_stop) is trusted only near that map.

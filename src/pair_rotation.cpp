@@ -5,7 +5,6 @@
 
 #include "gisym/negative_eigenfunctions.h"
 #include "gisym/symmetry_detection.h"
-#include "gisym/vertex_order.h"
 
 namespace gisym {
 namespace {
@@ -27,7 +26,7 @@ std::vector<PairRotation> mixed_pair_rotations(const Eigen::MatrixXd& signature,
   // The test runs among the queries: nearest neighbours among them, sums over 500 of them.
   Eigen::MatrixXd s = signature(queries, Eigen::all);
   const Eigen::VectorXd w = weights(queries);
-  const std::vector<int> sums = leading_positions(static_cast<int>(queries.size()), 500);
+  const std::vector<int> sums = sample_vertices(static_cast<int>(queries.size()), 500);
   for (int a = 0; a + 1 < s.cols(); ++a) {
     const double gap = (eigenvalues[a + 1] - eigenvalues[a]) / eigenvalues[a + 1];
     if (gap >= options.max_gap) continue;

@@ -5,7 +5,6 @@
 #include <map>
 
 #include "gisym/parallel.h"
-#include "gisym/vertex_order.h"
 
 namespace gisym {
 namespace {
@@ -29,6 +28,12 @@ SignSequence from_mask(unsigned long mask, int d) {
   for (int i = 0; i < d; ++i)
     if (mask & (1ul << i)) s[static_cast<size_t>(i)] = -1;
   return s;
+}
+
+std::vector<int> subsample(const std::vector<int>& items, int count) {
+  std::vector<int> out;
+  for (const int k : sample_vertices(static_cast<int>(items.size()), count)) out.push_back(items[static_cast<size_t>(k)]);
+  return out;
 }
 
 // The scoring context: the signature (every vertex) and two query sets: all the queries (for
@@ -56,8 +61,8 @@ struct Scorer {
 
   Scorer(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count,
          const Eigen::MatrixXd& basis_, const Eigen::VectorXd& basis_evals_, const OrientationFeatures* orientation_)
-      : s(s_), w(w_), queries(q_), coarse_positions(leading_positions(static_cast<int>(q_.size()), coarse_count)),
-        coarse(leading(q_, coarse_count)), rows(s_), basis(basis_),
+      : s(s_), w(w_), queries(q_), coarse_positions(sample_vertices(static_cast<int>(q_.size()), coarse_count)),
+        coarse(subsample(q_, coarse_count)), rows(s_), basis(basis_),
         basis_evals(basis_evals_), orientation(orientation_) {
     std::vector<bool> in_coarse(queries.size(), false);
     for (const int r : coarse_positions) in_coarse[static_cast<size_t>(r)] = true;
@@ -365,14 +370,14 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   // Seeds: the exhaustive search over the first few, most stable coordinates, then refinement.
   const int seed_dims = std::min(options.seed_dims, d);
   if (seed_dims > 0)
-    for (const auto& signs : best_sequences(signature, weights, leading(queries, 250), leading_positions(static_cast<int>(signature.rows()), 2000), seed_dims, options.seed_count,
+    for (const auto& signs : best_sequences(signature, weights, subsample(queries, 250), sample_vertices(static_cast<int>(signature.rows()), 2000), seed_dims, options.seed_count,
                                             options.rank_by_score))
       add_refined(signs, "seed");
 
   // Section 4's exhaustive search over all 2^d sequences, on a subsample.
   if (options.exhaustive)
-    for (const auto& signs : best_sequences(signature, weights, leading(queries, options.exhaustive_samples),
-                                            leading_positions(static_cast<int>(signature.rows()), 4 * options.exhaustive_samples), d,
+    for (const auto& signs : best_sequences(signature, weights, subsample(queries, options.exhaustive_samples),
+                                            sample_vertices(static_cast<int>(signature.rows()), 4 * options.exhaustive_samples), d,
                                             options.seed_count, options.rank_by_score))
       add_refined(signs, "exhaustive");
 

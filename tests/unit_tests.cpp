@@ -1,6 +1,5 @@
 // C++ unit tests of gisym's stages, run by ctest (scripts/test). No framework: each check prints
 // its name and the numbers it compared, and any failure makes the program exit non-zero.
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,8 +7,6 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <numeric>
-#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -33,7 +30,6 @@
 #include "gisym/sign_sequence.h"
 #include "gisym/simplify_mesh.h"
 #include "gisym/validate_mesh.h"
-#include "gisym/vertex_order.h"
 
 namespace {
 
@@ -358,7 +354,7 @@ void test_correspondence_search() {
       gisym::map_from_functional_map(basis, Eigen::MatrixXd::Identity(30, 30), graph, {}, 0, {}, &wrong);
   gisym::MapRefinementOptions rounds;
   rounds.samples = 500;
-  const Eigen::VectorXi refined = gisym::refine_symmetry_map(basis, A, graph, gisym::intrinsic_vertex_order(V, F), wrong, rounds);
+  const Eigen::VectorXi refined = gisym::refine_symmetry_map(basis, A, graph, wrong, rounds);
   int stuck = 0, reached = 0;
   for (Eigen::Index v = 0; v < V.rows(); ++v) stuck += alone[v] != v, reached += refined[v] == v;
   check(stuck > 0 && reached == V.rows(),
@@ -372,30 +368,6 @@ void test_correspondence_search() {
 // area; the interpolation's rows are convex weights whose interpolated coarse positions lie
 // within a coarse edge of the full vertices; the identity carried back moves no vertex farther
 // than a coarse edge.
-// intrinsic_vertex_order on an ellipsoid whose symmetry is broken by a small jitter (no twins),
-// renumbered at random and rotated: the same vertices in the same order.
-void test_vertex_order() {
-  Eigen::MatrixXd V;
-  Eigen::MatrixXi F;
-  area_one_ellipsoid(V, F);
-  for (Eigen::Index v = 0; v < V.rows(); ++v) V(v, 0) *= 1 + 1e-3 * std::sin(static_cast<double>(v));
-  std::vector<int> q(static_cast<size_t>(V.rows()));  // q[v]: v's new index
-  std::iota(q.begin(), q.end(), 0);
-  std::mt19937 random(24);
-  std::shuffle(q.begin(), q.end(), random);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  Eigen::MatrixXd V2(V.rows(), 3);
-  Eigen::MatrixXi F2(F.rows(), 3);
-  for (Eigen::Index v = 0; v < V.rows(); ++v) V2.row(q[static_cast<size_t>(v)]) = V.row(v) * R.transpose();
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) F2(f, k) = q[static_cast<size_t>(F(f, k))];
-  const std::vector<int> order = gisym::intrinsic_vertex_order(V, F), moved = gisym::intrinsic_vertex_order(V2, F2);
-  int same = 0;
-  for (size_t k = 0; k < order.size(); ++k) same += q[static_cast<size_t>(order[k])] == moved[k];
-  check(same == static_cast<int>(order.size()), "vertex order: renumbered and rotated, " + std::to_string(same) +
-                                                    " of " + std::to_string(order.size()) + " vertices in the same place");
-}
-
 void test_simplify_and_transfer() {
   Eigen::MatrixXd V, Vc;
   Eigen::MatrixXi F, Fc;
@@ -585,7 +557,6 @@ int main() {
   test_correspondence_search();
   test_map_projection();
   test_orientation_features();
-  test_vertex_order();
   test_simplify_and_transfer();
   test_fixed_region();
   test_edge_paths();

@@ -69,14 +69,14 @@ struct DetectOptions {
   // mesh's (see README.md, "Large meshes", for how far they are from the full mesh's). At least
   // least_vertices().
   int solve_vertices = 10000;
-  // Detection works on at most this many vertices (the first of intrinsic_vertex_order()): its nearest-neighbour
+  // Detection works on at most this many (evenly strided) vertices: its nearest-neighbour
   // searches and refinement run among them; the sign sequences and functional maps it finds then
   // map every vertex.
   int search_points = 10000;
-  // The sums of sections 4-4.2 run over at most this many of those vertices (the first ones).
+  // The sums of sections 4-4.2 run over at most this many (evenly strided) of those vertices.
   int samples = 2000;
   // The geodesic distortion of each refined candidate (which gates them) and of each
-  // reported symmetry is measured from this many source vertices (the first of the
+  // reported symmetry is measured from this many source vertices (evenly strided among the
   // `samples`; 0: not measured, and refined maps are gated by coordinate score and retention) ...
   int distortion_sources = 12;
   // ... to this many target vertices (among the `samples` too).
@@ -100,8 +100,8 @@ struct DetectOptions {
   RefineLaplacian refine_laplacian = RefineLaplacian::Cotan;
   // The reported maps are then refined further, in the first this many eigenfunctions of that
   // Laplacian (the constant one included; at most refine_basis: not refined further): ZoomOut
-  // rounds from refine_basis up, final_step functions at a time, on the first final_samples
-  // vertices of the intrinsic order; then each vertex's image by descent along the edges from its image in the smaller
+  // rounds from refine_basis up, final_step functions at a time, on final_samples evenly strided
+  // vertices; then each vertex's image by descent along the edges from its image in the smaller
   // basis and from the sample nearest to its image (refine_symmetry_map(); descending from that
   // sample too put 89.9 -> 90.7% of the pairs within 0.05 sqrt(area) on TOSCA-5k and 90.5 ->
   // 90.9% on FAUST-5k, Belkin-Sun-Wang). The symmetries found, and their order, do not change. On 28

@@ -22,7 +22,7 @@ struct MapRefinementOptions {
   // ... by this many per round, up to every column of the basis (8 took 15% off a 5k mesh's
   // detect, but lost TOSCA-5k pairs within 0.05 sqrt(area): 90.7 -> 88.8% under Belkin-Sun-Wang).
   int step = 5;
-  // The rounds run on this many vertices (see refine_symmetry_map()); only the last one maps every vertex.
+  // The rounds run on this many (evenly strided) vertices; only the last one maps every vertex.
   int samples = 2000;
   // The map of every vertex is found in dozens of dimensions, where exact kd-tree search is slow:
   // its kd-tree's answers may be up to (1 + this) times farther than the nearest (0: exact),
@@ -92,8 +92,8 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
                                         const Eigen::VectorXi* initial = nullptr);
 
 // A good self-map `map` (#V; map[v] = T(v)) of the mesh whose edges are `graph`, refined in a
-// larger basis: the ZoomOut rounds (refine_map_on) on the first options.samples vertices of
-// `vertex_order` (intrinsic_vertex_order(), or any spatially random order of the vertices) from the first options.first functions of `basis` up to all of them, then every vertex's image
+// larger basis: the ZoomOut rounds (refine_map_on) on options.samples evenly strided vertices
+// from the first options.first functions of `basis` up to all of them, then every vertex's image
 // under the last round's C by descent from map[v] and from the sample nearest to that image (an
 // exact search): from map[v] alone, a vertex whose old image lay in the wrong part stayed in the
 // local minimum there (a cat's tail sent to its ears). With options.collapse_stop, from map[v]
@@ -101,8 +101,7 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
 // rescued map under cotan: 74.2% of its pairs within 0.05 sqrt(area), 69.8% with the sample
 // too). Returns the refined map (#V).
 Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const EdgeGraph& graph,
-                                    const std::vector<int>& vertex_order, const Eigen::VectorXi& map,
-                                    const MapRefinementOptions& options = {},
+                                    const Eigen::VectorXi& map, const MapRefinementOptions& options = {},
                                     const Orientation& orientation = {});
 
 }  // namespace gisym

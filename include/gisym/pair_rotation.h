@@ -40,8 +40,7 @@ struct PairRotation {
 // The rotations that unmix `signature`'s pairs, found in coordinate order (each pair after the
 // previous rotations). eigenvalues: of the signature's coordinates (ascending); weights: per
 // row; queries: the rows the test runs among (the E_i's nearest neighbours are searched among
-// the queries, and its sums run over the first 500 of them: a cheap, scale-free test; so the
-// queries in a spatially random order, see vertex_order.h).
+// the queries, and its sums run over 500 of them, evenly strided: a cheap, scale-free test).
 std::vector<PairRotation> mixed_pair_rotations(const Eigen::MatrixXd& signature, const Eigen::VectorXd& eigenvalues,
                                                const Eigen::VectorXd& weights, const std::vector<int>& queries,
                                                double negative_threshold, const PairRotationOptions& options);

@@ -156,9 +156,7 @@ using QueryMapFixedRegion = std::function<double(const Eigen::VectorXi& image)>;
 // fixes much), a true symmetry's sharpens. When no refined map passes the gates, the
 // refinement runs once more with its collapse stop (DetectionOptions::rescue_collapse_stop);
 // the result then holds that pass's candidates.
-// signature: #V x d; weights: per-vertex areas (sum 1); queries: the vertices the sums run over,
-// in a spatially random order (its subsamples are leading ones; rows of the signature too: see
-// vertex_order.h).
+// signature: #V x d; weights: per-vertex areas (sum 1); queries: the vertices the sums run over.
 // eigenbasis (#V x K, A-orthonormal) and eigenvalues (K): non-constant eigenpairs, ascending,
 // repeated ones included, for the map refinement and the retention check; empty to skip both.
 // distortion: measures refined maps that pass the other gates, which are then gated by it

@@ -5,7 +5,6 @@
 #include <gisym/laplacian.h>
 #include <gisym/pair_rotation.h>
 #include <gisym/read_mesh.h>
-#include <gisym/vertex_order.h>
 #include <gisym/restricted_signature.h>
 #include <gisym/symmetry_detection.h>
 #include <gisym/validate_mesh.h>
@@ -29,7 +28,7 @@ int main(int argc, char** argv) {
   gisym::laplace_spectrum(K, A, 30, -1e-2, evals, evecs);
   const auto indices = gisym::non_repeated_eigenvalues(evals, 0.02, 15);
   Eigen::MatrixXd s = gisym::restricted_signature(evals, evecs, indices);
-  const auto queries = gisym::leading(gisym::intrinsic_vertex_order(V, F), 2000);
+  const auto queries = gisym::sample_vertices(static_cast<int>(V.rows()), 2000);
   const gisym::DetectionOptions options;
   gisym::rotate_pairs(s, gisym::mixed_pair_rotations(s, evals(indices), A, queries, options.negative_threshold, {}));
   const auto result = gisym::detect_symmetries(s, A, queries, options);
