@@ -5,13 +5,14 @@ stderr starting 'gisym: error: ' (naming the file for input errors); a failed ru
 leaves no output files.
 """
 
+import json
 import subprocess
 
 import numpy as np
 import pytest
 
 import shapes
-from gisym_io import run_gisym, validate_outputs
+from gisym_io import REPO, run_gisym, validate_outputs
 from meshfiles import write_off
 
 PREFIX = "gisym: error: "
@@ -63,6 +64,43 @@ def test_help_exits_zero(gisym_bin):
     res = run_gisym(["--help"])
     assert res.returncode == 0, res.stderr
     assert "detect" in res.stdout
+
+
+def help_options(args):
+    """The detect options a help text lists: {name: its default in brackets}."""
+    res = run_gisym(args)
+    assert res.returncode == 0, res.stderr
+    out = {}
+    for line in res.stdout.splitlines():
+        if line.startswith("  --") and line.rstrip().endswith("]"):
+            out[line.split()[0][2:]] = line.rstrip().rsplit("[", 1)[1][:-1]
+    return out
+
+
+def test_help_lists_the_common_options_and_help_all_every_one(gisym_bin, tmp_path):
+    """--help lists a dozen common options, --help-all every option the report records, each with
+    the default the report records when it is not given (--max-memory: this machine's)."""
+    res = run_gisym(["detect", str(REPO / "examples" / "bent_body.off"), "-o", str(tmp_path / "out"), "--quiet"])
+    assert res.returncode == 0, res.stderr
+    recorded = json.loads((tmp_path / "out" / "report.json").read_text())["options"]
+    common, every = help_options(["--help"]), help_options(["--help-all"])
+    assert help_options(["detect", "--help-all"]) == every
+    assert set(common) < set(every) and 8 <= len(common) <= 15, sorted(common)
+    assert {"laplacian", "max-symmetries", "max-memory", "threads", "largest-component"} <= set(common)
+    assert set(recorded) == set(every), "recorded, not in --help-all: %s; the reverse: %s" % (
+        sorted(set(recorded) - set(every)), sorted(set(every) - set(recorded)))
+    for name, default in every.items():
+        if name in recorded and not isinstance(recorded[name], (dict, list)):
+            value = recorded[name]
+            text = ("true" if value else "false") if isinstance(value, bool) else str(value)
+            assert text == default or _same_number(text, default), "%s: report %s, --help-all [%s]" % (name, text, default)
+
+
+def _same_number(a, b):
+    try:
+        return float(a) == float(b)
+    except ValueError:
+        return False
 
 
 def test_no_arguments(gisym_bin, tmp_path):

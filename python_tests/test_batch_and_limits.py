@@ -159,7 +159,7 @@ def test_help_shows_the_default(gisym_bin):
 
 def test_estimate_is_close_to_the_measured_peak(gisym_bin, tmp_path):
     """The model against the peak resident memory that GNU time measures (a 2.5k-vertex mesh,
-    both Laplacians; README.md, "Resource limits", gives the ratios on 5k and 60k meshes)."""
+    both Laplacians; docs/method.md, "Resource limits", gives the ratios on 5k and 60k meshes)."""
     if os.environ.get("GISYM_SANITIZED"):
         pytest.skip("a sanitizer's shadow memory and redzones are not in the model")
     for lap in ("belkin", "cotan"):

@@ -71,17 +71,23 @@ std::uint64_t parse_size(const std::string& text) {
   OptionSpec{NAME, "", HELP, [](const DetectOptions& o) { return std::string(o.FIELD ? "true" : "false"); }, \
              [](DetectOptions& o, const std::string&) { o.FIELD = true; }}
 
+// An option `gisym --help` lists (the others only `gisym --help-all`).
+OptionSpec common(OptionSpec spec) {
+  spec.common = true;
+  return spec;
+}
+
 }  // namespace
 
 const std::vector<OptionSpec>& detect_option_specs() {
   static const std::vector<OptionSpec> specs = {
-      OptionSpec{"laplacian", "belkin|cotan", "discrete Laplacian: Belkin-Sun-Wang (the paper's) or cotangent",
+      common(OptionSpec{"laplacian", "belkin|cotan", "discrete Laplacian: Belkin-Sun-Wang (the paper's) or cotangent",
                  [](const DetectOptions& o) { return std::string(o.laplacian == LaplacianKind::Belkin ? "belkin" : "cotan"); },
                  [](DetectOptions& o, const std::string& v) {
                    if (v == "belkin") o.laplacian = LaplacianKind::Belkin;
                    else if (v == "cotan") o.laplacian = LaplacianKind::Cotan;
                    else throw std::invalid_argument("expected belkin or cotan, got '" + v + "'");
-                 }},
+                 }}),
       GISYM_REAL("belkin-hs", belkin_hs, 0.1, 100, "Belkin-Sun-Wang kernel width h, in mean edge lengths"),
       GISYM_REAL("belkin-rho", belkin_rho, 0.5, 20, "Belkin-Sun-Wang cut-off radius, in units of h"),
       OptionSpec{"belkin-distance", "geodesic|euclidean",
@@ -110,7 +116,7 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  "auto: the most vertices (of the mesh solved on) whose Belkin-Sun-Wang eigenpairs are solved directly"),
       GISYM_INT("eigenpairs", eigenpairs, 2, 100000, "eigenpairs computed first (more while fewer than d are non-repeated)"),
       GISYM_INT("max-eigenpairs", max_eigenpairs, 2, 100000, "most eigenpairs computed while looking for d non-repeated ones"),
-      GISYM_INT("dims", dims, 1, 200, "d: non-repeated eigenvalues in the restricted signature"),
+      common(GISYM_INT("dims", dims, 1, 200, "d: non-repeated eigenvalues in the restricted signature")),
       GISYM_REAL("repeat-tol", repeat_tolerance, 0, 1, "relative eigenvalue gap below which eigenvalues count as repeated"),
       GISYM_REAL("shift", shift, -1e6, -1e-12, "spectral shift of the shift-invert eigensolver (area-1 mesh)"),
       GISYM_REAL("pair-gap", pair_rotation.max_gap, 0, 1,
@@ -124,34 +130,34 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_INT("distortion-sources", distortion_sources, 0, 100000,
                  "source vertices of the geodesic distortion that gates refined maps (0: not measured)"),
       GISYM_INT("distortion-targets", distortion_targets, 1, 10000000, "target vertices of the reported geodesic distortion"),
-      GISYM_FLAG("colored", colored,
-                 "also write symmetry-<k>.ply, the mesh coloured so that each vertex and its image share a colour"),
+      common(GISYM_FLAG("colored", colored,
+                 "also write symmetry-<k>.ply, the mesh coloured so that each vertex and its image share a colour")),
       OptionSpec{"export-matrices", "DIR", "debugging: write K and M of the area-1 mesh solved on (its simplification, see --solve-vertices) to DIR/K.mtx, DIR/M.mtx (Matrix Market)",
                  [](const DetectOptions& o) { return o.export_matrices; },
                  [](DetectOptions& o, const std::string& v) {
                    if (v.empty()) throw std::invalid_argument("expected a directory");
                    o.export_matrices = v;
                  }},
-      GISYM_FLAG("largest-component", largest_component,
-                 "process the largest connected component; other vertices map to themselves"),
-      GISYM_REAL("stray-area", stray_area, 0, 0.5,
+      common(GISYM_FLAG("largest-component", largest_component,
+                 "process the largest connected component; other vertices map to themselves")),
+      common(GISYM_REAL("stray-area", stray_area, 0, 0.5,
                  "without --largest-component, the largest component is processed alone (the others map to "
-                 "themselves) when the others hold together at most this share of the area (0: never)"),
-      OptionSpec{"max-memory", "SIZE",
+                 "themselves) when the others hold together at most this share of the area (0: never)")),
+      common(OptionSpec{"max-memory", "SIZE",
                  "refuse a mesh whose estimated peak memory exceeds SIZE (500M, 8G; bytes without a suffix); "
                  "default: 80% of this machine's memory",
                  [](const DetectOptions& o) { return std::to_string(o.max_memory); },
-                 [](DetectOptions& o, const std::string& v) { o.max_memory = parse_size(v); }},
-      GISYM_INT("threads", threads, 0, 1024,
-                "most threads of the parallel stages (0: one per core of this machine); the results do not depend on it"),
+                 [](DetectOptions& o, const std::string& v) { o.max_memory = parse_size(v); }}),
+      common(GISYM_INT("threads", threads, 0, 1024,
+                "most threads of the parallel stages (0: one per core of this machine); the results do not depend on it")),
       GISYM_REAL("negative-threshold", detection.negative_threshold, 0, 10,
                  "normalised E_i at or below which an eigenfunction is potentially negative (paper 4.1)"),
       GISYM_REAL("coupling-threshold", detection.coupling_threshold, 0, 10,
                  "normalised E_ij and E_ji above which two eigenfunctions are coupled (paper 4.2)"),
       GISYM_REAL("max-score", detection.max_score, 0, 10,
                  "largest score E(S)/E_identity(S) reported as a symmetry"),
-      GISYM_REAL("max-distortion", detection.max_distortion, 0, 100,
-                 "largest geodesic distortion (mean |g(p,q) - g(Tp,Tq)| / sqrt(area)) of a refined symmetry"),
+      common(GISYM_REAL("max-distortion", detection.max_distortion, 0, 100,
+                 "largest geodesic distortion (mean |g(p,q) - g(Tp,Tq)| / sqrt(area)) of a refined symmetry")),
       GISYM_REAL("max-coordinate-score", detection.max_coordinate_score, 0, 10,
                  "without a distortion (--distortion-sources 0): largest median per-coordinate negation residual of a symmetry"),
       GISYM_REAL("min-retention", detection.min_retention, 0, 1,
@@ -169,8 +175,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
                    else if (v == "energy") o.detection.rank_by_score = false;
                    else throw std::invalid_argument("expected score or energy, got '" + v + "'");
                  }},
-      GISYM_INT("solve-vertices", solve_vertices, 0, 100000000,
-                 "meshes of more vertices are solved on a simplification to about N vertices, the maps carried back to every vertex (0: never)"),
+      common(GISYM_INT("solve-vertices", solve_vertices, 0, 100000000,
+                 "meshes of more vertices are solved on a simplification to about N vertices, the maps carried back to every vertex (0: never)")),
       GISYM_INT("refine-basis", refine_basis, 0, 100000,
                  "eigenfunctions the maps are refined in, ZoomOut-style (0: the paper's nearest-neighbour map)"),
       OptionSpec{"refine-laplacian", "cotan|signature",
@@ -207,7 +213,7 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  "refined maps that pass the score and retention gates refined again as reflections, comparing n.(grad phi_i x grad phi_j) of the first N eigenfunctions; every refined map's orientation measured (0: off)"),
       GISYM_REAL("refine-epsilon", detection.refinement.epsilon, 0, 10,
                  "refined maps of every vertex: the kd-tree's starts up to 1+X times farther than the nearest (0: exact)"),
-      GISYM_INT("max-symmetries", detection.max_symmetries, 1, 1000, "most symmetries reported"),
+      common(GISYM_INT("max-symmetries", detection.max_symmetries, 1, 1000, "most symmetries reported")),
       GISYM_INT("seed-dims", detection.seed_dims, 0, 16, "leading coordinates searched exhaustively for seeds (0: off)"),
       GISYM_INT("seed-count", detection.seed_count, 1, 1000, "best seeds refined"),
       GISYM_INT("refine-iterations", detection.refine_iterations, 0, 1000, "rounds of sign refinement"),

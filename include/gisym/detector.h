@@ -66,7 +66,7 @@ struct DetectOptions {
   // computed on the simplified mesh; each map is then carried back to every input vertex and
   // refined there, by descent along the input's edges in the final basis interpolated on it
   // (mesh_transfer()). 0: never simplified. The eigenvalues reported are then the simplified
-  // mesh's (see README.md, "Large meshes", for how far they are from the full mesh's). At least
+  // mesh's (see docs/method.md, "Large meshes", for how far they are from the full mesh's). At least
   // least_vertices().
   int solve_vertices = 10000;
   // Detection works on at most this many (evenly strided) vertices: its nearest-neighbour

@@ -25,7 +25,7 @@ struct MemoryEstimate {
 // LOBPCG from cotangent eigenvectors) or of the cotangent one (`belkin` false: 7 nonzeros a
 // row), and `basis_pairs` cotangent eigenpairs besides (the refinement's basis; 0: none).
 // Factors' fill follows nested dissection on a surface, nnz(L) ~ 0.25 nnz(K) log2(pi #V / row),
-// fitted on meshes of 5k and 60k vertices (README.md, "Resource limits", gives its accuracy).
+// fitted on meshes of 5k and 60k vertices (docs/method.md, "Resource limits", gives its accuracy).
 MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, bool belkin, double hs,
                                double rho, bool geodesic, bool preconditioned, int eigenpairs, int basis_pairs);
 

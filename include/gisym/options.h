@@ -15,6 +15,7 @@ struct OptionSpec {
   std::string help;
   std::function<std::string(const DetectOptions&)> get;                 // the value as text
   std::function<void(DetectOptions&, const std::string& value)> set;    // throws std::invalid_argument
+  bool common = false;      // listed by `gisym --help`; every option by `gisym --help-all`
 };
 
 const std::vector<OptionSpec>& detect_option_specs();

@@ -8,14 +8,14 @@
 
 namespace gisym {
 
-// The report as JSON text (see README.md, "Output formats").
+// The report as JSON text (see docs/formats.md, "Output formats").
 std::string report_json(const DetectReport& report, const DetectOptions& options);
 
 // The note on the components left out (DetectReport::used_largest_component; "" without), which
 // the report's notes hold and the command line prints when they were stray.
 std::string largest_component_note(const DetectReport& report, const DetectOptions& options);
 
-// What `gisym eval --json` prints (see README.md, "gisym eval").
+// What `gisym eval --json` prints (see docs/formats.md, "Measuring a map: gisym eval").
 std::string evaluation_json(const Evaluation& evaluation);
 
 // Writes report.json and symmetry-<k>.txt into `dir` (created if missing). Each file is written

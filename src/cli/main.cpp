@@ -1,4 +1,4 @@
-// gisym's command line: a thin layer over the library (see README.md for the formats and exit codes).
+// gisym's command line: a thin layer over the library (see docs/formats.md for the formats and exit codes).
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -30,12 +30,13 @@ struct UsageError {
   std::string message;
 };
 
-void print_help() {
+// all: every detect option, not only the common ones.
+void print_help(bool all) {
   std::cout << "gisym " << GISYM_VERSION << ": global intrinsic symmetries of a surface mesh\n\n"
             << "usage: gisym detect MESH [-o DIR] [options]\n"
             << "       gisym detect MESH MESH... | --list FILE [-o DIR] [options]   (batch)\n"
             << "       gisym eval MESH MAP... --truth PAIRS [--max-pairs N] [--json]\n"
-            << "       gisym --help | --version\n\n"
+            << "       gisym --help | --help-all | --version\n\n"
             << "detect: finds the intrinsic symmetries of MESH (OFF, PLY, OBJ, STL) and writes, into DIR\n"
             << "(default: <mesh stem>.gisym/ in the current directory), symmetry-<k>.txt (k = 0 the best;\n"
             << "line i = the image of vertex i) and report.json. Batch mode (several meshes, or --list FILE\n"
@@ -45,9 +46,11 @@ void print_help() {
             << "the ground-truth pairs 'i j' of PAIRS, in units of sqrt(area): mean, median, shares of pairs\n"
             << "within 0.025, 0.05, 0.10, 0.25, and the same for the identity map. --max-pairs N: at most N\n"
             << "pairs, evenly strided (0: all) [" << kDefaultMaxPairs << "]; --json: print JSON instead.\n\n"
-            << "detect options (default in brackets):\n";
+            << (all ? "detect options, all of them (default in brackets):\n"
+                    : "common detect options (default in brackets; gisym --help-all lists every option):\n");
   const gisym::DetectOptions defaults;
   for (const auto& spec : gisym::detect_option_specs()) {
+    if (!all && !spec.common) continue;
     std::string head = "  --" + spec.name + (spec.value_name.empty() ? "" : " " + spec.value_name);
     if (head.size() < 32) head.resize(32, ' ');
     std::cout << head << " " << spec.help << " [" << spec.get(defaults) << "]\n";
@@ -297,8 +300,8 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (args.empty()) throw UsageError{"no command (usage: gisym detect MESH [-o DIR] [options]; see gisym --help)"};
-    if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-      print_help();
+    if (args[0] == "--help" || args[0] == "-h" || args[0] == "help" || args[0] == "--help-all") {
+      print_help(args[0] == "--help-all");
       return kExitOk;
     }
     if (args[0] == "--version") {
@@ -308,8 +311,8 @@ int main(int argc, char** argv) {
     if (args[0] == "detect" || args[0] == "eval") {
       const std::vector<std::string> rest(args.begin() + 1, args.end());
       for (const auto& a : rest)
-        if (a == "--help" || a == "-h") {
-          print_help();
+        if (a == "--help" || a == "-h" || a == "--help-all") {
+          print_help(a == "--help-all");
           return kExitOk;
         }
       return args[0] == "detect" ? detect(rest) : eval(rest);
