@@ -15,12 +15,10 @@ namespace gisym {
 enum class MapProjection { Orthogonal, Involution };
 
 struct MapRefinementOptions {
-  // The basis grows from this many eigenfunctions (few: the first, most stable eigenfunctions
-  // fix the map's coarse structure from a rough start; from 10, maps that fix a quarter of the
-  // vertices collapsed to the identity on TOSCA's cats) ...
+  // The basis grows from this many eigenfunctions (few: the first, most stable ones fix the
+  // map's coarse structure from a rough start; docs/method.md, "Defaults") ...
   int first = 4;
-  // ... by this many per round, up to every column of the basis (8 took 15% off a 5k mesh's
-  // detect, but lost TOSCA-5k pairs within 0.05 sqrt(area): 90.7 -> 88.8% under Belkin-Sun-Wang).
+  // ... by this many per round, up to every column of the basis (docs/method.md, "Defaults").
   int step = 5;
   // The rounds run on this many (evenly strided) vertices; only the last one maps every vertex.
   int samples = 2000;
@@ -32,13 +30,11 @@ struct MapRefinementOptions {
   // The collapse stop: when a round's map fixes more than this share of the vertices `on` while
   // the map it started from fixed at most this share, the basis stops growing, and the last map
   // before that round gives C (in every function of the basis). 0: never stopped. A weakly
-  // symmetric shape's map can slide to the identity as finer eigenfunctions join (classic/dino:
-  // the rounds' fixed share 0.05 with 9-14 functions, 0.29 from 44 on); so does a partial
-  // symmetry's, which is how it is told apart; hence stopped only when asked (DetectionOptions).
+  // symmetric shape's map can slide to the identity as finer eigenfunctions join; so does a
+  // partial symmetry's, which is how it is told apart; hence stopped only when asked.
   double collapse_stop = 0;
-  // Orthogonal for the detection's rounds: constrained to involutions there too, the candidates'
-  // retentions moved enough to rank wrong maps first (FAUST-6890 tr_reg_018 under cotan) as often
-  // as they helped. The reported maps' rounds take DetectOptions::final_projection.
+  // Orthogonal for the detection's rounds (docs/method.md, "Defaults"); the reported maps'
+  // rounds take DetectOptions::final_projection.
   MapProjection projection = MapProjection::Orthogonal;
 };
 

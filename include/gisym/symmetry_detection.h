@@ -20,45 +20,32 @@ struct DetectionOptions {
   double coupling_threshold = 0.25;
   // A candidate is a symmetry when its score E(S) / identity_energy(S) is at most this ...
   double max_score = 0.3;
-  // ... and, for refined maps, its retention is at least this: an isometry commutes with the
-  // Laplacian, so it keeps each eigenfunction in its own eigenspace (the Stanford bunny's and
-  // the fertility statue's best maps: 0.41-0.47; correct maps on 45 real meshes: 0.5-0.99) ...
+  // ... and, refined, its retention (the share of each eigenfunction kept in its own eigenspace:
+  // an isometry commutes with the Laplacian) is at least this (docs/method.md, "Defaults") ...
   double min_retention = 0.5;
-  // ... and, for refined maps whose geodesic distortion is measured (detect_symmetries' `distortion`),
-  // that distortion (mean |g(p,q) - g(Tp,Tq)| / sqrt(area)) is at most this: an intrinsic symmetry
-  // preserves geodesic distances, which is what it is. On 45 real meshes (both Laplacians)
-  // correct maps measured 0.005-0.065 (90% below 0.065), wrong ones 0.02-0.24 (90% above 0.05).
+  // ... and its geodesic distortion, mean |g(p,q) - g(Tp,Tq)| / sqrt(area), when measured, at
+  // most this (docs/method.md, "Defaults") ...
   double max_distortion = 0.07;
-  // ... and, without a distortion, its coordinate score (the median over its negated coordinates
-  // of how well the map negates each; robust to a few eigenfunctions that mix) is at most this.
-  // It refuses maps whose eigenfunctions mix, right or wrong (TOSCA's posed cats: 0.11-0.43).
+  // ... or, without a distortion, its coordinate score (the median over its negated coordinates
+  // of how well the map negates each) at most this.
   double max_coordinate_score = 0.09;
-  // A refined symmetry is reported only if its retention is within this of the best eligible
-  // one's: a map that commutes with the Laplacian much less than the best one is a symmetry of
-  // a smooth part of the shape (where few eigenfunctions see the difference), not of the whole.
+  // A refined symmetry's retention must be within this of the best eligible one's (else it is a
+  // symmetry of a smooth part of the shape, not of the whole).
   double max_retention_gap = 0.2;
-  // A candidate whose map fixes more than this share of the (query) vertices is a partial
-  // symmetry, not a global one: an isometry other than the identity fixes no open region.
+  // A map that fixes more than this share of the queries is a partial symmetry: an isometry other
+  // than the identity fixes no open region.
   double max_fixed_share = 0.15;
-  // Refined symmetries, once picked, are reported in the order of their retention minus this
-  // times the share of the queries in a region they leave in place (Candidate::fixed_region;
-  // which maps are refined and picked stays with retention alone): of two maps that commute
-  // with the Laplacian about as well, the one that leaves an arm or a leg in place (a mixture
-  // with the identity) is a worse version of the symmetry. On the 147 outputs of the accuracy
-  // benchmark (234 meshes, both Laplacians) with several symmetries: 0 (retention alone) put
-  // such mixtures first on FAUST and SCAPE, 1.5 on FAUST-6890's tr_reg_048 (a near tie); 2.5 to
-  // 4 would put FAUST-5k's tr_reg_048 (cotan) right and TOSCA-5k's michael8 (Belkin-Sun-Wang)
-  // wrong, 6 and more lose SCAPE pairs (benchmarks/accuracy.md, history).
+  // Picked symmetries are reported in the order of their retention minus this times the share of
+  // the queries in a region they leave in place (Candidate::fixed_region; docs/method.md, "Defaults").
   double fixed_share_penalty = 2;
   // Rank candidates by the normalised score (true) or, as the paper does, by the raw E(S).
   bool rank_by_score = true;
   // At most this many symmetries are reported.
   int max_symmetries = 4;
   // The first this many signature coordinates are searched exhaustively (2^n sequences) for
-  // seeds, which sign refinement then extends to all d coordinates. 0 turns seeding off.
+  // seeds, which sign refinement extends to all d coordinates; 0: no seeding.
   int seed_dims = 8;
-  // How many of the best seeds are refined (TOSCA-5k under Belkin-Sun-Wang, ranked first: 76.5%
-  // with 6, 80.4% with 12, for 0.4 s more per 5k mesh; FAUST, SCAPE and TOSCA hires unchanged).
+  // How many of the best seeds are refined (docs/method.md, "Defaults").
   int seed_count = 12;
   // Sign refinement: at most this many rounds of "map from the signs, then signs from the map".
   int refine_iterations = 8;
@@ -67,32 +54,22 @@ struct DetectionOptions {
   // Vertices in the exhaustive search's subsample.
   int exhaustive_samples = 400;
   // The best this many distinct candidates have their maps refined in the eigenbasis (ZoomOut
-  // rounds on the query vertices) and are scored again on the refined maps; only refined
-  // candidates are then reported. 0, or no eigenbasis: the paper's nearest-neighbour maps.
+  // rounds on the queries) and are scored again; only refined candidates are then reported. 0,
+  // or no eigenbasis: the paper's nearest-neighbour maps.
   int refine_candidates = 8;
-  // The rounds of that refinement (its `samples` field is not used here: the rounds run on the
-  // queries).
+  // The rounds of that refinement (its `samples` field is not used: they run on the queries).
   MapRefinementOptions refinement;
-  // A refined map that passes the score and retention gates (whatever it fixes or distorts) is
-  // refined again from its own map, its nearest-neighbour searches also comparing the
-  // orientation features of the first this many eigenfunctions (orientation_features.h) as a
-  // reflection carries them, and replaced by the result if that is an eligible reflection.
-  // Every refined map's orientation is measured. 0: orientation neither
-  // compared nor measured.
+  // A refined map that passes the score and retention gates is refined again as a reflection,
+  // comparing the orientation features of the first this many eigenfunctions
+  // (orientation_features.h), and replaced by the result if that is eligible. Every refined map's
+  // orientation is measured. 0: orientation neither compared nor measured.
   int orientation_functions = 6;
-  // Each of those candidates is refined a second time, the rounds starting from this many
-  // eigenfunctions instead of refinement.first (0: once only). A few functions recover maps from
-  // rough starts; more keep maps whose leading eigenfunctions mix. Either alone lost TOSCA-5k
-  // meshes the other found (from 4: cat0, horse5 under Belkin-Sun-Wang; from 10: 5 of 26 under
-  // cotan); the gates and the retention ranking then choose between the two maps.
+  // Each candidate is refined a second time, the rounds starting from this many eigenfunctions
+  // instead of refinement.first (0: once only); the gates and the ranking choose (docs/method.md, "Defaults").
   int refine_restart = 10;
-  // When no refined map passes the gates, every candidate is refined once more with the
-  // refinement's collapse stop at this share of fixed samples (MapRefinementOptions::
-  // collapse_stop), and the symmetries picked from those maps (0: no second pass). On the
-  // accuracy benchmark's meshes that report nothing otherwise, classic's dino then gets its
-  // mirror under both Laplacians (74-76% of pairs within 0.05); the Stanford bunny still gets
-  // nothing. Not for every mesh: stopped everywhere, FAUST-5k lost pairs (90.2 -> 89.7%), as
-  // partial symmetries, which collapse when refined in full, then kept their maps.
+  // When no refined map passes the gates, every candidate is refined once more, stopped where its
+  // map fixes this share of the samples (MapRefinementOptions::collapse_stop; docs/method.md, "Defaults"); 0: no second
+  // pass.
   double rescue_collapse_stop = 0.15;
 };
 
