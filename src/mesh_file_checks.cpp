@@ -260,14 +260,23 @@ double ply_binary_value(const unsigned char* b, const PlyType& t, bool big_endia
   return static_cast<double>(raw);
 }
 
-}  // namespace
-
-void check_ply_file(const std::string& path, std::uintmax_t file_size, ScannedMesh& scanned) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
+// A PLY header: its elements in order, the format, and how many lines it took.
+struct PlyHeader {
   std::vector<PlyElement> elements;
   std::string format;
-  long long header_lines = 0;
+  long long lines = 0;
+  int vertex_element = -1;  // the vertex element's index, when it has all of x, y and z
+  const PlyElement* vertices() const {
+    return vertex_element >= 0 ? &elements[static_cast<size_t>(vertex_element)] : nullptr;
+  }
+};
+
+PlyHeader read_ply_header(const std::string& path, std::ifstream& in) {
+  PlyHeader header;
+  std::vector<PlyElement>& elements = header.elements;
+  std::string& format = header.format;
+  long long& header_lines = header.lines;
+  std::string line;
   auto header_error = [&](const std::string& problem) {
     return input_error(path, "PLY header line " + std::to_string(header_lines) + ": " + problem);
   };
@@ -320,91 +329,101 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size, ScannedMe
   }
   if (format.empty()) throw input_error(path, "PLY header has no format line");
   // The vertex element's coordinates, kept when it has all of x, y and z (OpenMesh's vertices).
-  const PlyElement* vertices = nullptr;
-  for (const PlyElement& e : elements)
-    if (e.name == "vertex" && !vertices) {
+  for (size_t k = 0; k < elements.size() && header.vertex_element < 0; ++k)
+    if (elements[k].name == "vertex") {
       int axes = 0;
-      for (const PlyProperty& p : e.properties) axes |= p.axis >= 0 ? 1 << p.axis : 0;
-      if (axes == 7) vertices = &e;
+      for (const PlyProperty& p : elements[k].properties) axes |= p.axis >= 0 ? 1 << p.axis : 0;
+      if (axes == 7) header.vertex_element = static_cast<int>(k);
     }
-  auto keep = [&](const PlyElement& e, const PlyProperty& p, long long k, double x) {
-    if (&e != vertices || p.axis < 0) return;
-    if (!std::isfinite(x)) throw input_error(path, "vertex " + std::to_string(k) + " has a NaN or infinite coordinate");
-    scanned.points[static_cast<size_t>(k)][static_cast<size_t>(p.axis)] = x;
-  };
-  const std::streamoff body_start = in.tellg();
-  const std::uintmax_t body = file_size - static_cast<std::uintmax_t>(body_start);
-  if (format != "ascii") {
-    // OpenMesh finds binary data 12 bytes ("\nend_header\n", 14 with \r\n) after the end of the
-    // header's last token: anything else between them would shift every value it reads.
-    std::string tail(14, '\0');
-    const std::streamoff from = std::max<std::streamoff>(0, body_start - 14);
-    in.seekg(from);
-    in.read(&tail[0], body_start - from);
-    tail.resize(static_cast<size_t>(body_start - from));
-    auto ends = [&](const std::string& e) { return tail.size() > e.size() && tail.compare(tail.size() - e.size(), e.size(), e) == 0 &&
-                                            !std::isspace(static_cast<unsigned char>(tail[tail.size() - e.size() - 1])); };
-    if (!ends("\nend_header\n") && !ends("\r\nend_header\r\n"))
-      throw input_error(path, "binary PLY header must end with a line 'end_header' right after its last line's last word");
-    in.seekg(body_start);
-  }
+  return header;
+}
 
-  if (format == "ascii") {
-    // One line per element instance, holding exactly its properties' values. The faces are read
-    // here too (OpenMesh's ASCII reader loses its place at a value beyond float range): the
-    // corner lists OpenMesh reads, the face element's vertex_indices or vertex_index.
-    const PlyProperty* corners = nullptr;
-    for (const PlyElement& e : elements)
-      for (const PlyProperty& p : e.properties)
-        if (e.name == "face" && p.count.size > 0 && (p.name == "vertex_indices" || p.name == "vertex_index") && !corners)
-          corners = &p;
-    scanned.has_faces = vertices != nullptr;
-    Lines lines(in);
-    lines.skip_header(header_lines);
-    std::vector<std::string_view> t;
-    for (const PlyElement& e : elements) {
-      if (static_cast<std::uintmax_t>(e.count) > body / 2)  // a line takes at least 2 bytes ("0\n")
-        throw input_error(path, "PLY header claims " + std::to_string(e.count) + " " + shown(e.name) +
-                                    " elements, more than the file can hold");
-      if (&e == vertices) scanned.points.resize(static_cast<size_t>(e.count));
-      for (long long k = 0; k < e.count; ++k) {
-        if (!lines.next(t))
-          throw input_error(path, "truncated: " + std::to_string(k) + " of the header's " + std::to_string(e.count) + " " +
-                                      shown(e.name) + " elements");
-        size_t at = 0;
-        for (const PlyProperty& p : e.properties) {
-          long long n = 1;
-          if (p.count.size > 0) {
-            if (at >= t.size() || !whole_integer(t[at], n) || n < 0 || static_cast<size_t>(n) > t.size() - at - 1)
-              throw input_error(path, "line " + std::to_string(lines.number()) + ": list '" + shown(p.name) +
-                                          "' announces more values than the line holds");
-            ++at;
-          }
-          if (&p == corners) scanned.faces.emplace_back();
-          for (long long i = 0; i < n; ++i, ++at) {
-            double x = 0;
-            if (at >= t.size() || !whole_real(t[at], x))
-              throw input_error(path, "line " + std::to_string(lines.number()) + ": too few or malformed values for " +
-                                          shown(e.name) + " " + std::to_string(k));
-            if (p.count.size == 0) keep(e, p, k, x);
-            if (&p != corners) continue;
-            if (!(x == std::floor(x) && std::fabs(x) < 2e9))
-              throw input_error(path, "line " + std::to_string(lines.number()) + ": '" + shown(t[at]) + "' is not a vertex index");
-            scanned.faces.back().push_back(static_cast<int>(x));
-          }
+// Keeps value x of property p of instance k of element e, when it is a vertex coordinate.
+void keep_coordinate(const std::string& path, const PlyHeader& header, const PlyElement& e, const PlyProperty& p,
+                     long long k, double x, ScannedMesh& scanned) {
+  if (&e != header.vertices() || p.axis < 0) return;
+  if (!std::isfinite(x)) throw input_error(path, "vertex " + std::to_string(k) + " has a NaN or infinite coordinate");
+  scanned.points[static_cast<size_t>(k)][static_cast<size_t>(p.axis)] = x;
+}
+
+// OpenMesh finds binary data 12 bytes ("\nend_header\n", 14 with \r\n) after the end of the
+// header's last token: anything else between them would shift every value it reads.
+void check_binary_ply_header_end(const std::string& path, std::ifstream& in, std::streamoff body_start) {
+  std::string tail(14, '\0');
+  const std::streamoff from = std::max<std::streamoff>(0, body_start - 14);
+  in.seekg(from);
+  in.read(&tail[0], body_start - from);
+  tail.resize(static_cast<size_t>(body_start - from));
+  auto ends = [&](const std::string& e) { return tail.size() > e.size() && tail.compare(tail.size() - e.size(), e.size(), e) == 0 &&
+                                          !std::isspace(static_cast<unsigned char>(tail[tail.size() - e.size() - 1])); };
+  if (!ends("\nend_header\n") && !ends("\r\nend_header\r\n"))
+    throw input_error(path, "binary PLY header must end with a line 'end_header' right after its last line's last word");
+  in.seekg(body_start);
+}
+
+// An ASCII body: one line per element instance, holding exactly its properties' values. The
+// faces are read here too (OpenMesh's ASCII reader loses its place at a value beyond float
+// range): the corner lists OpenMesh reads, the face element's vertex_indices or vertex_index.
+void check_ascii_ply_body(const std::string& path, std::ifstream& in, const PlyHeader& header, std::uintmax_t body,
+                          ScannedMesh& scanned) {
+  const std::vector<PlyElement>& elements = header.elements;
+  const PlyElement* vertices = header.vertices();
+  const long long header_lines = header.lines;
+  const PlyProperty* corners = nullptr;
+  for (const PlyElement& e : elements)
+    for (const PlyProperty& p : e.properties)
+      if (e.name == "face" && p.count.size > 0 && (p.name == "vertex_indices" || p.name == "vertex_index") && !corners)
+        corners = &p;
+  scanned.has_faces = vertices != nullptr;
+  Lines lines(in);
+  lines.skip_header(header_lines);
+  std::vector<std::string_view> t;
+  for (const PlyElement& e : elements) {
+    if (static_cast<std::uintmax_t>(e.count) > body / 2)  // a line takes at least 2 bytes ("0\n")
+      throw input_error(path, "PLY header claims " + std::to_string(e.count) + " " + shown(e.name) +
+                                  " elements, more than the file can hold");
+    if (&e == vertices) scanned.points.resize(static_cast<size_t>(e.count));
+    for (long long k = 0; k < e.count; ++k) {
+      if (!lines.next(t))
+        throw input_error(path, "truncated: " + std::to_string(k) + " of the header's " + std::to_string(e.count) + " " +
+                                    shown(e.name) + " elements");
+      size_t at = 0;
+      for (const PlyProperty& p : e.properties) {
+        long long n = 1;
+        if (p.count.size > 0) {
+          if (at >= t.size() || !whole_integer(t[at], n) || n < 0 || static_cast<size_t>(n) > t.size() - at - 1)
+            throw input_error(path, "line " + std::to_string(lines.number()) + ": list '" + shown(p.name) +
+                                        "' announces more values than the line holds");
+          ++at;
         }
-        if (at != t.size())
-          throw input_error(path, "line " + std::to_string(lines.number()) + ": more values than the properties of " +
-                                      shown(e.name) + " " + std::to_string(k));
+        if (&p == corners) scanned.faces.emplace_back();
+        for (long long i = 0; i < n; ++i, ++at) {
+          double x = 0;
+          if (at >= t.size() || !whole_real(t[at], x))
+            throw input_error(path, "line " + std::to_string(lines.number()) + ": too few or malformed values for " +
+                                        shown(e.name) + " " + std::to_string(k));
+          if (p.count.size == 0) keep_coordinate(path, header, e, p, k, x, scanned);
+          if (&p != corners) continue;
+          if (!(x == std::floor(x) && std::fabs(x) < 2e9))
+            throw input_error(path, "line " + std::to_string(lines.number()) + ": '" + shown(t[at]) + "' is not a vertex index");
+          scanned.faces.back().push_back(static_cast<int>(x));
+        }
       }
+      if (at != t.size())
+        throw input_error(path, "line " + std::to_string(lines.number()) + ": more values than the properties of " +
+                                    shown(e.name) + " " + std::to_string(k));
     }
-    if (lines.next(t))
-      throw input_error(path, "line " + std::to_string(lines.number()) + ": data after the last element (a count is too small?)");
-    return;
   }
+  if (lines.next(t))
+    throw input_error(path, "line " + std::to_string(lines.number()) + ": data after the last element (a count is too small?)");
+}
 
-  // Binary: walk every element, reading only list counts.
-  const bool big_endian = format == "binary_big_endian";
+// A binary body: every element walked, reading only list counts and vertex coordinates.
+void check_binary_ply_body(const std::string& path, std::ifstream& in, const PlyHeader& header, std::uintmax_t body,
+                           ScannedMesh& scanned) {
+  const std::vector<PlyElement>& elements = header.elements;
+  const PlyElement* vertices = header.vertices();
+  const bool big_endian = header.format == "binary_big_endian";
   std::uintmax_t left = body;
   auto consume = [&](std::uintmax_t bytes, const PlyElement& e, long long k) {
     if (bytes > left) throw input_error(path, "truncated: the file ends inside " + shown(e.name) + " " + std::to_string(k));
@@ -425,7 +444,7 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size, ScannedMe
           consume(static_cast<std::uintmax_t>(p.value.size), e, k);
           if (&e == vertices && p.axis >= 0) {
             in.read(reinterpret_cast<char*>(b), p.value.size);
-            keep(e, p, k, ply_binary_value(b, p.value, big_endian));
+            keep_coordinate(path, header, e, p, k, ply_binary_value(b, p.value, big_endian), scanned);
           } else {
             in.seekg(p.value.size, std::ios::cur);
           }
@@ -449,6 +468,21 @@ void check_ply_file(const std::string& path, std::uintmax_t file_size, ScannedMe
     --left;
     if (!std::isspace(static_cast<unsigned char>(c)))
       throw input_error(path, std::to_string(trailing) + " bytes after the last element (a count in the header is too small?)");
+  }
+}
+
+}  // namespace
+
+void check_ply_file(const std::string& path, std::uintmax_t file_size, ScannedMesh& scanned) {
+  std::ifstream in(path, std::ios::binary);
+  const PlyHeader header = read_ply_header(path, in);
+  const std::streamoff body_start = in.tellg();
+  const std::uintmax_t body = file_size - static_cast<std::uintmax_t>(body_start);
+  if (header.format == "ascii") {
+    check_ascii_ply_body(path, in, header, body, scanned);
+  } else {
+    check_binary_ply_header_end(path, in, body_start);
+    check_binary_ply_body(path, in, header, body, scanned);
   }
 }
 

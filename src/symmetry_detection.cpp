@@ -313,6 +313,281 @@ std::vector<SignSequence> best_sequences(const Eigen::MatrixXd& s, const Eigen::
   return best;
 }
 
+// The candidate sign sequences, each scored once (the identity left out).
+class CandidatePool {
+ public:
+  CandidatePool(const Scorer& scorer, int refine_iterations) : scorer_(scorer), refine_iterations_(refine_iterations) {}
+  void add(const SignSequence& signs, const std::string& source) {
+    if (is_identity(signs) || pool_.count(signs)) return;
+    pool_.emplace(signs, scorer_.evaluate(signs, source));
+  }
+  // `signs` and their sign refinement (Scorer::refine).
+  void add_refined(const SignSequence& signs, const std::string& source) {
+    add(signs, source);
+    add(scorer_.refine(signs, refine_iterations_), source + "+refined");
+  }
+  std::vector<Candidate> list() const {
+    std::vector<Candidate> out;
+    for (const auto& [signs, c] : pool_) out.push_back(c);
+    return out;
+  }
+
+ private:
+  const Scorer& scorer_;
+  const int refine_iterations_;
+  std::map<SignSequence, Candidate> pool_;
+};
+
+// Sections 4.1-4.2's candidates (a sequence per coupling group, the compositions of two groups),
+// the seeds (the exhaustive search over the first few, most stable coordinates) and, when asked,
+// section 4's exhaustive search over all 2^d sequences on a subsample; each with its sign refinement.
+void add_candidates(CandidatePool& pool, const std::vector<std::vector<int>>& groups, const Eigen::MatrixXd& signature,
+                    const Eigen::VectorXd& weights, const std::vector<int>& queries, const DetectionOptions& options) {
+  const int d = static_cast<int>(signature.cols());
+  std::vector<SignSequence> group_sequences;
+  for (const auto& g : groups) {
+    SignSequence signs(static_cast<size_t>(d), 1);
+    for (const int c : g) signs[static_cast<size_t>(c)] = -1;
+    group_sequences.push_back(signs);
+    pool.add_refined(signs, "paper-group");
+  }
+  for (size_t a = 0; a < group_sequences.size(); ++a)
+    for (size_t b = a + 1; b < group_sequences.size(); ++b)
+      pool.add_refined(compose(group_sequences[a], group_sequences[b]), "paper-composition");
+  const int seed_dims = std::min(options.seed_dims, d);
+  if (seed_dims > 0)
+    for (const auto& signs : best_sequences(signature, weights, subsample(queries, 250), sample_vertices(static_cast<int>(signature.rows()), 2000), seed_dims, options.seed_count,
+                                            options.rank_by_score))
+      pool.add_refined(signs, "seed");
+  if (options.exhaustive)
+    for (const auto& signs : best_sequences(signature, weights, subsample(queries, options.exhaustive_samples),
+                                            sample_vertices(static_cast<int>(signature.rows()), 4 * options.exhaustive_samples), d,
+                                            options.seed_count, options.rank_by_score))
+      pool.add_refined(signs, "exhaustive");
+}
+
+// The gates a candidate must pass to be a symmetry, and the ranking of candidates.
+struct Gates {
+  const DetectionOptions& options;
+  bool refining;  // maps refined in the eigenbasis
+  bool measured;  // ... and their geodesic distortion measured
+
+  // The score and retention gates: a map close to commuting with the Laplacian, as an isometry does.
+  bool commutes(const Candidate& c) const {
+    if (c.score > options.max_score) return false;
+    return !refining || (c.functional_map.size() > 0 && c.retention >= options.min_retention);
+  }
+  // Every gate but the last (distortion or coordinate score): only candidates that pass these
+  // are worth a distortion, which costs shortest-path fields.
+  bool passes_other_gates(const Candidate& c) const { return commutes(c) && c.fixed <= options.max_fixed_share; }
+  bool eligible(const Candidate& c) const {
+    if (!passes_other_gates(c)) return false;
+    if (measured) return c.distortion >= 0 && c.distortion <= options.max_distortion;
+    return c.coordinate_score <= options.max_coordinate_score;
+  }
+  // A candidate worth composing with others: a partial symmetry (one that fixes a region, say
+  // swaps the arms only) composed with another (the legs only) can give the global one.
+  bool composable(const Candidate& c) const { return c.score <= options.max_score && !is_identity(c.signs); }
+  // Eligible candidates first. Refined maps: the highest retention first (the closest to
+  // commuting with the Laplacian); their scores are near 0 for every good one, too close to tell
+  // a symmetry of the whole shape from one of its smooth part. Not the lowest distortion: maps
+  // that swap the arms but fix much of the rest can measure lower (docs/method.md, "Defaults").
+  bool better(const Candidate& a, const Candidate& b) const {
+    if (eligible(a) != eligible(b)) return eligible(a);
+    const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
+    if (ra != rb) return ra;
+    if (ra && a.retention != b.retention) return a.retention > b.retention;
+    return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
+  }
+  std::vector<Candidate> ranked(std::vector<Candidate> list) const {
+    std::stable_sort(list.begin(), list.end(), [&](const Candidate& a, const Candidate& b) { return better(a, b); });
+    return list;
+  }
+  // The key the picked symmetries are reported in: refined ones by retention less the
+  // fixed-share penalty (DetectionOptions::fixed_share_penalty), unrefined ones by score.
+  double report_key(const Candidate& c) const {
+    if (!refining) return -c.score;
+    return c.retention - options.fixed_share_penalty * (c.fixed_region >= 0 ? c.fixed_region : c.fixed);
+  }
+};
+
+// The first `count` candidates of `list` (ranked) whose maps differ from every earlier one's
+// (same_map; with `symmetries`, same_symmetry), and that pass `filter`.
+template <typename Filter>
+std::vector<int> distinct(const Scorer& scorer, const std::vector<Candidate>& list, int count, Filter filter,
+                          bool symmetries = false) {
+  std::vector<int> picked;
+  for (size_t k = 0; k < list.size() && static_cast<int>(picked.size()) < count; ++k) {
+    if (!filter(list[k])) continue;
+    bool repeat = false;
+    for (const int p : picked) {
+      const Candidate& earlier = list[static_cast<size_t>(p)];
+      repeat = repeat || (symmetries ? scorer.same_symmetry(earlier, list[k]) : scorer.same_map(earlier, list[k]));
+    }
+    if (!repeat) picked.push_back(static_cast<int>(k));
+  }
+  return picked;
+}
+
+// The candidates' maps refined in the eigenbasis, each from each first round
+// (refinement.first, then DetectionOptions::refine_restart), remembered by first round and start
+// map: sequences that induce the same start map (compositions often do) are refined once.
+class CandidateRefinement {
+ public:
+  CandidateRefinement(const Scorer& scorer, const Gates& gates, const QueryMapDistortion& distortion,
+                      const OrientationFeatures* orientation)
+      : scorer_(scorer), gates_(gates), distortion_(distortion), orientation_(orientation) {}
+
+  void clear() {
+    refined.clear();
+    done_.clear();
+  }
+  // Appends each candidate's refined maps to `refined`, in order; the refinements not done before
+  // run in parallel (tasks of uneven cost: some are refined twice, below).
+  void refine(const std::vector<Candidate>& candidates, const MapRefinementOptions& refinement) {
+    std::vector<int> starts{refinement.first};
+    const int restart = gates_.options.refine_restart;
+    if (restart > 0 && restart != refinement.first) starts.push_back(restart);
+    std::vector<Key> keys;  // per candidate and start
+    std::vector<std::pair<Key, const Candidate*>> new_refinements;
+    for (const Candidate& c : candidates) {
+      const Eigen::VectorXi start = scorer_.coarse_start(c);
+      const std::vector<int> start_map(start.data(), start.data() + start.size());
+      for (const int first : starts) {
+        Key key(first, start_map);
+        const bool queued = std::any_of(new_refinements.begin(), new_refinements.end(),
+                                        [&](const auto& job) { return job.first == key; });
+        if (!queued && !done_.count(key)) new_refinements.emplace_back(key, &c);
+        keys.push_back(std::move(key));
+      }
+    }
+    std::vector<Candidate> done(new_refinements.size());
+    parallel_tasks(static_cast<long>(new_refinements.size()), [&](long j) {
+      const auto& [key, candidate] = new_refinements[static_cast<size_t>(j)];
+      done[static_cast<size_t>(j)] = refined_from(*candidate, refinement, key.first);
+    });
+    for (size_t j = 0; j < done.size(); ++j) done_.emplace(new_refinements[j].first, std::move(done[j]));
+    for (size_t k = 0; k < keys.size(); ++k) {
+      refined.push_back(done_.at(keys[k]));
+      refined.back().source = candidates[k / starts.size()].source + refined.back().source;
+    }
+  }
+
+  std::vector<Candidate> refined;  // in the order refine() appended them
+
+ private:
+  using Key = std::pair<int, std::vector<int>>;
+
+  // A refined map, its distortion measured if it passes the other gates.
+  Candidate measure(Candidate r) const {
+    if (gates_.measured && gates_.passes_other_gates(r)) r.distortion = distortion_(r.query_map);
+    return r;
+  }
+  // One candidate refined from `first` functions. A map that commutes with the Laplacian is
+  // refined again from its own map, with the orientation features as a reflection carries them,
+  // and replaced by the result if that is an eligible reflection: such a map may still fix much
+  // of the shape or distort it (a mixture of the mirror with a half-turn of the torso, or with
+  // the identity on a region), and the term pulls the mirror out of it. Only from such maps: from
+  // every refined map, a shape with no symmetry got a reflection that passes every gate.
+  Candidate refined_from(const Candidate& candidate, const MapRefinementOptions& refinement, int first) const {
+    Candidate unnamed = candidate;
+    unnamed.source.clear();
+    MapRefinementOptions rounds = refinement;
+    rounds.first = first;
+    Candidate r = measure(scorer_.refined(unnamed, rounds, 0));
+    r.collapse_stopped = rounds.collapse_stop > 0;
+    if (orientation_ && gates_.commutes(r)) {
+      Candidate pulled = measure(scorer_.refined(r, rounds, -1));
+      pulled.collapse_stopped = r.collapse_stopped;
+      if (gates_.eligible(pulled) && pulled.orientation < 0) r = std::move(pulled);
+    }
+    return r;
+  }
+
+  const Scorer& scorer_;
+  const Gates& gates_;
+  const QueryMapDistortion& distortion_;
+  const OrientationFeatures* orientation_;
+  std::map<Key, Candidate> done_;
+};
+
+// The retention the max_retention_gap counts from: the first ranked candidate's.
+double best_retention(const DetectionResult& result, const Gates& gates) {
+  return gates.refining && !result.candidates.empty() ? result.candidates.front().retention : 0.0;
+}
+
+// The best distinct candidates refined, the compositions of the good ones (the paper's Female:
+// left-right, front-back and their composition; those of partial ones may be symmetries too),
+// then the symmetries picked into `result`: refined ones within max_retention_gap of the first's
+// retention only, left out before the max_symmetries are picked, not after, so that they take no
+// place.
+void refine_compose_pick(CandidatePool& pool, CandidateRefinement& refinement, const Scorer& scorer, const Gates& gates,
+                         const MapRefinementOptions& rounds, DetectionResult& result) {
+  const DetectionOptions& options = gates.options;
+  refinement.clear();
+  if (gates.refining) {
+    const std::vector<Candidate> list = gates.ranked(pool.list());
+    std::vector<Candidate> distinct_best;
+    for (const int k : distinct(scorer, list, options.refine_candidates, [](const Candidate&) { return true; }))
+      distinct_best.push_back(list[static_cast<size_t>(k)]);
+    refinement.refine(distinct_best, rounds);
+  }
+  auto current = [&]() { return gates.ranked(gates.refining ? refinement.refined : pool.list()); };
+  const std::vector<Candidate> list = current();
+  std::vector<SignSequence> good;
+  for (const int p : distinct(scorer, list, options.max_symmetries, [&](const Candidate& c) { return gates.composable(c); }))
+    good.push_back(list[static_cast<size_t>(p)].signs);
+  std::vector<Candidate> compositions;
+  for (size_t a = 0; a < good.size(); ++a)
+    for (size_t b = a + 1; b < good.size(); ++b) {
+      const SignSequence signs = compose(good[a], good[b]);
+      if (is_identity(signs)) continue;
+      if (!gates.refining) pool.add_refined(signs, "composition");
+      else compositions.push_back(scorer.evaluate(signs, "composition"));
+    }
+  if (gates.refining) refinement.refine(compositions, rounds);
+  result.candidates = current();
+  const double best = best_retention(result, gates);
+  result.symmetries = distinct(scorer, result.candidates, options.max_symmetries, [&](const Candidate& c) {
+    return gates.eligible(c) && (!gates.refining || c.retention >= best - options.max_retention_gap);
+  }, true);
+}
+
+// How close each reported symmetry came to the gates it passed, and to the next candidate: the
+// one reported after it, else the best one not reported that is another symmetry than every
+// reported one.
+std::vector<GateMargins> gate_margins(const DetectionResult& result, const Scorer& scorer, const Gates& gates) {
+  const DetectionOptions& options = gates.options;
+  int runner_up = -1;
+  for (size_t k = 0; k < result.candidates.size() && runner_up < 0 && !result.symmetries.empty(); ++k) {
+    const Candidate& c = result.candidates[k];
+    bool other = !c.kept && !is_identity(c.signs);
+    for (const int s : result.symmetries) other = other && !scorer.same_symmetry(result.candidates[static_cast<size_t>(s)], c);
+    if (other) runner_up = static_cast<int>(k);
+  }
+  const auto key = [&](int k) { return gates.report_key(result.candidates[static_cast<size_t>(k)]); };
+  std::vector<GateMargins> margins;
+  for (size_t r = 0; r < result.symmetries.size(); ++r) {
+    const int k = result.symmetries[r];
+    const Candidate& c = result.candidates[static_cast<size_t>(k)];
+    GateMargins m;
+    m.emplace_back("max-score", relative_margin(options.max_score - c.score, options.max_score));
+    m.emplace_back("max-fixed-share", relative_margin(options.max_fixed_share - c.fixed, options.max_fixed_share));
+    if (gates.refining) {
+      m.emplace_back("min-retention", relative_margin(c.retention - options.min_retention, options.min_retention));
+      const double lowest = best_retention(result, gates) - options.max_retention_gap;
+      m.emplace_back("max-retention-gap", relative_margin(c.retention - lowest, lowest));
+    }
+    if (gates.measured) m.emplace_back("max-distortion", relative_margin(options.max_distortion - c.distortion, options.max_distortion));
+    else m.emplace_back("max-coordinate-score", relative_margin(options.max_coordinate_score - c.coordinate_score,
+                                                                options.max_coordinate_score));
+    const int next = r + 1 < result.symmetries.size() ? result.symmetries[r + 1] : runner_up;
+    if (next >= 0) m.emplace_back("next-candidate", relative_margin(key(k) - key(next), std::abs(key(k))));
+    margins.push_back(std::move(m));
+  }
+  return margins;
+}
+
 }  // namespace
 
 std::vector<int> sample_vertices(int n, int count) {
@@ -331,9 +606,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
                                   const QueryMapDistortion& distortion, const OrientationFeatures* orientation,
                                   const QueryMapFixedRegion& fixed_region) {
   DetectionResult result;
-  const int d = static_cast<int>(signature.cols());
   if (orientation && orientation->functions < 2) orientation = nullptr;
-
   const Scorer scorer(signature, weights, queries, 1000, eigenbasis, eigenvalues, orientation);
 
   // Sections 4.1 and 4.2 (on the coarse queries): potentially negative eigenfunctions, coupling, groups.
@@ -345,253 +618,41 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
       couple_eigenfunctions(signature, weights, scorer.coarse, negative, options.coupling_threshold);
   result.groups = coupling_groups(negative, result.couplings);
 
-  std::map<SignSequence, Candidate> pool;
-  auto add = [&](const SignSequence& signs, const std::string& source) {
-    if (is_identity(signs) || pool.count(signs)) return;
-    pool.emplace(signs, scorer.evaluate(signs, source));
-  };
-  auto add_refined = [&](const SignSequence& signs, const std::string& source) {
-    add(signs, source);
-    add(scorer.refine(signs, options.refine_iterations), source + "+refined");
-  };
+  // The candidates.
+  CandidatePool pool(scorer, options.refine_iterations);
+  add_candidates(pool, result.groups, signature, weights, queries, options);
 
-  // The paper's candidates: one sequence per group, and the compositions of two groups.
-  std::vector<SignSequence> group_sequences;
-  for (const auto& g : result.groups) {
-    SignSequence signs(static_cast<size_t>(d), 1);
-    for (const int c : g) signs[static_cast<size_t>(c)] = -1;
-    group_sequences.push_back(signs);
-    add_refined(signs, "paper-group");
-  }
-  for (size_t a = 0; a < group_sequences.size(); ++a)
-    for (size_t b = a + 1; b < group_sequences.size(); ++b)
-      add_refined(compose(group_sequences[a], group_sequences[b]), "paper-composition");
-
-  // Seeds: the exhaustive search over the first few, most stable coordinates, then refinement.
-  const int seed_dims = std::min(options.seed_dims, d);
-  if (seed_dims > 0)
-    for (const auto& signs : best_sequences(signature, weights, subsample(queries, 250), sample_vertices(static_cast<int>(signature.rows()), 2000), seed_dims, options.seed_count,
-                                            options.rank_by_score))
-      add_refined(signs, "seed");
-
-  // Section 4's exhaustive search over all 2^d sequences, on a subsample.
-  if (options.exhaustive)
-    for (const auto& signs : best_sequences(signature, weights, subsample(queries, options.exhaustive_samples),
-                                            sample_vertices(static_cast<int>(signature.rows()), 4 * options.exhaustive_samples), d,
-                                            options.seed_count, options.rank_by_score))
-      add_refined(signs, "exhaustive");
-
+  // Their maps refined, gated and picked.
   const bool refining = options.refine_candidates > 0 && eigenbasis.cols() > 0;
-  const bool measured = refining && static_cast<bool>(distortion);
-  result.refined = refining;
-  result.measured = measured;
-  // The score and retention gates: a map close to commuting with the Laplacian, as an isometry does.
-  auto commutes = [&](const Candidate& c) {
-    if (c.score > options.max_score) return false;
-    return !refining || (c.functional_map.size() > 0 && c.retention >= options.min_retention);
-  };
-  // Every gate but the last (distortion or coordinate score): only candidates that pass these
-  // are worth a distortion, which costs shortest-path fields.
-  auto passes_other_gates = [&](const Candidate& c) { return commutes(c) && c.fixed <= options.max_fixed_share; };
-  auto eligible = [&](const Candidate& c) {
-    if (!passes_other_gates(c)) return false;
-    if (measured) return c.distortion >= 0 && c.distortion <= options.max_distortion;
-    return c.coordinate_score <= options.max_coordinate_score;
-  };
-  // A candidate worth composing with others: a partial symmetry (one that fixes a region, say
-  // swaps the arms only) composed with another (the legs only) can give the global one.
-  auto composable = [&](const Candidate& c) { return c.score <= options.max_score && !is_identity(c.signs); };
-  // Eligible candidates first. Refined maps: the highest retention first (the closest to
-  // commuting with the Laplacian, as an isometry does); their scores are near 0 for every good
-  // one, too close to tell a symmetry of the whole shape from one of its smooth part only. Not
-  // the lowest distortion: maps that swap the arms but fix much of the rest measured lower
-  // distortions than the left-right map on 3 of 60 FAUST meshes, and lower retentions.
-  auto better = [&](const Candidate& a, const Candidate& b) {
-    if (eligible(a) != eligible(b)) return eligible(a);
-    const bool ra = a.functional_map.size() > 0, rb = b.functional_map.size() > 0;
-    if (ra != rb) return ra;
-    if (ra && a.retention != b.retention) return a.retention > b.retention;
-    return options.rank_by_score ? a.score < b.score : a.energy < b.energy;
-  };
-  auto ranked = [&](std::vector<Candidate> list) {
-    std::stable_sort(list.begin(), list.end(), better);
-    return list;
-  };
-  // The first `count` candidates of `list` (ranked) whose maps differ from every earlier one's
-  // (same_map; with `symmetries`, same_symmetry), and that pass `filter`.
-  auto distinct = [&](const std::vector<Candidate>& list, int count, auto filter, bool symmetries = false) {
-    std::vector<int> picked;
-    for (size_t k = 0; k < list.size() && static_cast<int>(picked.size()) < count; ++k) {
-      if (!filter(list[k])) continue;
-      bool repeat = false;
-      for (const int p : picked) {
-        const Candidate& earlier = list[static_cast<size_t>(p)];
-        repeat = repeat || (symmetries ? scorer.same_symmetry(earlier, list[k]) : scorer.same_map(earlier, list[k]));
-      }
-      if (!repeat) picked.push_back(static_cast<int>(k));
-    }
-    return picked;
-  };
-  auto pool_list = [&]() {
-    std::vector<Candidate> list;
-    for (auto& [signs, c] : pool) list.push_back(c);
-    return ranked(list);
-  };
-
-  // Refined candidates: the best distinct ones of the pool, with their maps refined.
-  std::vector<Candidate> refined;
-  // Refinements done, by first round and start map (source suffix only): sequences that
-  // induce the same start map (compositions often do) are refined once.
-  using RefinementKey = std::pair<int, std::vector<int>>;
-  std::map<RefinementKey, Candidate> refinements;
-  // A refined map, its distortion measured if it passes the other gates.
-  const auto measure = [&](Candidate r) {
-    if (measured && passes_other_gates(r)) r.distortion = distortion(r.query_map);
-    return r;
-  };
-  // Each candidate's map refined from each first round (refinement.first, then refine_restart),
-  // appended to `refined` in that order. The refinements not done before run in parallel (tasks
-  // of uneven cost: some are refined twice, below).
-  auto refine = [&](const std::vector<Candidate>& candidates, const MapRefinementOptions& refinement) {
-    std::vector<int> starts{refinement.first};
-    if (options.refine_restart > 0 && options.refine_restart != refinement.first) starts.push_back(options.refine_restart);
-    std::vector<RefinementKey> keys;                             // per candidate and start
-    std::vector<std::pair<RefinementKey, const Candidate*>> new_refinements;
-    for (const Candidate& c : candidates) {
-      const Eigen::VectorXi start = scorer.coarse_start(c);
-      const std::vector<int> start_map(start.data(), start.data() + start.size());
-      for (const int first : starts) {
-        RefinementKey key(first, start_map);
-        const bool queued = std::any_of(new_refinements.begin(), new_refinements.end(),
-                                        [&](const auto& job) { return job.first == key; });
-        if (!queued && !refinements.count(key)) new_refinements.emplace_back(key, &c);
-        keys.push_back(std::move(key));
-      }
-    }
-    std::vector<Candidate> done(new_refinements.size());
-    parallel_tasks(static_cast<long>(new_refinements.size()), [&](long j) {
-      const auto& [key, candidate] = new_refinements[static_cast<size_t>(j)];
-      Candidate unnamed = *candidate;
-      unnamed.source.clear();
-      MapRefinementOptions rounds = refinement;
-      rounds.first = key.first;
-      Candidate r = measure(scorer.refined(unnamed, rounds, 0));
-      r.collapse_stopped = rounds.collapse_stop > 0;
-      // A map that commutes with the Laplacian is refined again from its own map, with the
-      // orientation features as a reflection carries them, and replaced by the result if that is
-      // an eligible reflection. Such a map may still fix much of the shape or distort it: a
-      // mixture of the mirror with a half-turn of the torso (FAUST's pose 8) or with the identity
-      // on a region (TOSCA's cats, whose eigenfunctions mix); the term pulls the mirror out of it.
-      // Only from such maps: pulled from every refined map, the Stanford bunny got a reflection
-      // that passes every gate (retention 0.71, distortion 0.045).
-      if (orientation && commutes(r)) {
-        Candidate pulled = measure(scorer.refined(r, rounds, -1));
-        pulled.collapse_stopped = r.collapse_stopped;
-        if (eligible(pulled) && pulled.orientation < 0) r = std::move(pulled);
-      }
-      done[static_cast<size_t>(j)] = std::move(r);
-    });
-    for (size_t j = 0; j < done.size(); ++j) refinements.emplace(new_refinements[j].first, std::move(done[j]));
-    for (size_t k = 0; k < keys.size(); ++k) {
-      refined.push_back(refinements.at(keys[k]));
-      refined.back().source = candidates[k / starts.size()].source + refined.back().source;
-    }
-  };
-  auto current = [&]() { return refining ? ranked(refined) : pool_list(); };
-  // The retention the max_retention_gap counts from: the first ranked candidate's.
-  auto best_retention = [&]() {
-    return refining && !result.candidates.empty() ? result.candidates.front().retention : 0.0;
-  };
-  // The best distinct candidates refined, the compositions of the good ones (the paper's Female:
-  // left-right, front-back and their composition; those of partial ones may be symmetries too),
-  // then the symmetries picked: refined ones within max_retention_gap of the first's retention
-  // only, left out before the max_symmetries are picked, not after, so that they take no place.
-  auto refine_compose_pick = [&](const MapRefinementOptions& refinement) {
-    refined.clear();
-    refinements.clear();
-    if (refining) {
-      const std::vector<Candidate> list = pool_list();
-      std::vector<Candidate> distinct_best;
-      for (const int k : distinct(list, options.refine_candidates, [](const Candidate&) { return true; }))
-        distinct_best.push_back(list[static_cast<size_t>(k)]);
-      refine(distinct_best, refinement);
-    }
-    const std::vector<Candidate> list = current();
-    std::vector<SignSequence> good;
-    for (const int p : distinct(list, options.max_symmetries, composable)) good.push_back(list[static_cast<size_t>(p)].signs);
-    std::vector<Candidate> compositions;
-    for (size_t a = 0; a < good.size(); ++a)
-      for (size_t b = a + 1; b < good.size(); ++b) {
-        const SignSequence signs = compose(good[a], good[b]);
-        if (is_identity(signs)) continue;
-        if (!refining) add_refined(signs, "composition");
-        else compositions.push_back(scorer.evaluate(signs, "composition"));
-      }
-    if (refining) refine(compositions, refinement);
-    result.candidates = current();
-    const double best = best_retention();
-    result.symmetries = distinct(result.candidates, options.max_symmetries, [&](const Candidate& c) {
-      return eligible(c) && (!refining || c.retention >= best - options.max_retention_gap);
-    }, true);
-  };
-  refine_compose_pick(options.refinement);
+  const Gates gates{options, refining, refining && static_cast<bool>(distortion)};
+  result.refined = gates.refining;
+  result.measured = gates.measured;
+  CandidateRefinement refinement(scorer, gates, distortion, orientation);
+  refine_compose_pick(pool, refinement, scorer, gates, options.refinement, result);
   // Nothing passed: once more, the refinement's basis growing only until a map starts to
   // collapse to the identity (DetectionOptions::rescue_collapse_stop).
   if (refining && result.symmetries.empty() && options.rescue_collapse_stop > 0) {
     MapRefinementOptions stopped = options.refinement;
     stopped.collapse_stop = options.rescue_collapse_stop;
-    refine_compose_pick(stopped);
+    refine_compose_pick(pool, refinement, scorer, gates, stopped, result);
   }
-  // The picked symmetries in their reported order: refined ones by retention less the
-  // fixed-share penalty (DetectionOptions::fixed_share_penalty). Only their order: which
-  // candidates are refined, composed and picked stays with retention alone (re-ranking those
-  // too lost TOSCA cat2's and michael0's symmetries under Belkin-Sun-Wang).
-  // (Unrefined maps: by score, as they were picked.)
-  const auto ranking = [&](int k) {
-    const Candidate& c = result.candidates[static_cast<size_t>(k)];
-    if (!refining) return -c.score;
-    return c.retention - options.fixed_share_penalty * (c.fixed_region >= 0 ? c.fixed_region : c.fixed);
-  };
+
+  // The picked symmetries in their reported order (Gates::report_key). Only their order: which
+  // candidates are refined, composed and picked stays with retention alone (docs/method.md,
+  // "Defaults").
   if (refining) {
     if (fixed_region && result.symmetries.size() > 1)
       for (const int k : result.symmetries) {
         Candidate& c = result.candidates[static_cast<size_t>(k)];
         c.fixed_region = fixed_region(c.query_map);
       }
-    std::stable_sort(result.symmetries.begin(), result.symmetries.end(),
-                     [&](int a, int b) { return ranking(a) > ranking(b); });
+    const auto key = [&](int k) { return gates.report_key(result.candidates[static_cast<size_t>(k)]); };
+    std::stable_sort(result.symmetries.begin(), result.symmetries.end(), [&](int a, int b) { return key(a) > key(b); });
   }
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
-  // How close each symmetry came to the gates it passed, and to the next candidate: the one
-  // reported after it, else the best one not reported that is another symmetry than every
-  // reported one.
-  int runner_up = -1;
-  for (size_t k = 0; k < result.candidates.size() && runner_up < 0 && !result.symmetries.empty(); ++k) {
-    const Candidate& c = result.candidates[k];
-    bool other = !c.kept && !is_identity(c.signs);
-    for (const int s : result.symmetries) other = other && !scorer.same_symmetry(result.candidates[static_cast<size_t>(s)], c);
-    if (other) runner_up = static_cast<int>(k);
-  }
-  for (size_t r = 0; r < result.symmetries.size(); ++r) {
-    const int k = result.symmetries[r];
-    const Candidate& c = result.candidates[static_cast<size_t>(k)];
-    GateMargins m;
-    m.emplace_back("max-score", relative_margin(options.max_score - c.score, options.max_score));
-    m.emplace_back("max-fixed-share", relative_margin(options.max_fixed_share - c.fixed, options.max_fixed_share));
-    if (refining) {
-      m.emplace_back("min-retention", relative_margin(c.retention - options.min_retention, options.min_retention));
-      const double lowest = best_retention() - options.max_retention_gap;
-      m.emplace_back("max-retention-gap", relative_margin(c.retention - lowest, lowest));
-    }
-    if (measured) m.emplace_back("max-distortion", relative_margin(options.max_distortion - c.distortion, options.max_distortion));
-    else m.emplace_back("max-coordinate-score", relative_margin(options.max_coordinate_score - c.coordinate_score,
-                                                                options.max_coordinate_score));
-    const int next = r + 1 < result.symmetries.size() ? result.symmetries[r + 1] : runner_up;
-    if (next >= 0) m.emplace_back("next-candidate", relative_margin(ranking(k) - ranking(next), std::abs(ranking(k))));
-    result.margins.push_back(std::move(m));
-  }
+  result.margins = gate_margins(result, scorer, gates);
   if (refining)  // the unrefined pool too, for the report
-    for (const Candidate& c : pool_list()) result.candidates.push_back(c);
+    for (const Candidate& c : gates.ranked(pool.list())) result.candidates.push_back(c);
   return result;
 }
 
