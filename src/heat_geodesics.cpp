@@ -122,7 +122,7 @@ Eigen::VectorXd HeatGeodesics::distances(int source) {
     }
     // CGAL's heat step is the mean edge squared, and the heat falls off about as exp(-d / edge):
     // on a mesh some 700 edges across it underflows to zero far from the source, whose gradients
-    // then normalise to NaN (a FAUST body subdivided to 441k vertices). The component is then
+    // then normalise to NaN (docs/formats.md, "Measuring a map"). The component is then
     // solved on simplifications of half as many vertices until every distance is finite.
     while (!c->solve(local_[source], d)) {
       const Eigen::Index solved = c->solved_vertices();

@@ -116,9 +116,7 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
   else if (!starts.empty()) start_rows = basis_rows(basis, starts, K, nullptr, orientation);
   Eigen::VectorXi image(n);
   constexpr Eigen::Index block = 1 << 16;  // queries at a time, so that they are never all held
-  // Descents from this many of the nearest starts, the best kept. On SHREC'10's 60k-vertex
-  // mesh 1 gave 91% of the vertices the exact nearest and a mean pair error 5% higher; 4 gave
-  // 97% and the exact search's mean error; 8, 98.5%.
+  // Descents from this many of the nearest starts, the best kept (docs/method.md, "Defaults").
   constexpr int descents = 4;
   for (Eigen::Index first = 0; first < n; first += block) {
     const Eigen::Index count = std::min(block, n - first);

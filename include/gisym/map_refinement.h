@@ -91,11 +91,10 @@ Eigen::VectorXi map_from_functional_map(const Eigen::MatrixXd& basis, const Eige
 // larger basis: the ZoomOut rounds (refine_map_on) on options.samples evenly strided vertices
 // from the first options.first functions of `basis` up to all of them, then every vertex's image
 // under the last round's C by descent from map[v] and from the sample nearest to that image (an
-// exact search): from map[v] alone, a vertex whose old image lay in the wrong part stayed in the
-// local minimum there (a cat's tail sent to its ears). With options.collapse_stop, from map[v]
-// alone: a C stopped before the map collapses is trusted only near that map (classic/dino's
-// rescued map under cotan: 74.2% of its pairs within 0.05 sqrt(area), 69.8% with the sample
-// too). Returns the refined map (#V).
+// exact search): from map[v] alone, a vertex whose old image lay in the wrong part stays in the
+// local minimum there. With options.collapse_stop, from map[v] alone: a C stopped before the map
+// collapses is trusted only near that map (docs/method.md, "Defaults"). Returns the refined map
+// (#V).
 Eigen::VectorXi refine_symmetry_map(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A, const EdgeGraph& graph,
                                     const Eigen::VectorXi& map, const MapRefinementOptions& options = {},
                                     const Orientation& orientation = {});

@@ -2,8 +2,8 @@
 //
 // Two eigenfunctions with close eigenvalues mix on a shape that is only nearly symmetric: the
 // symmetry then acts on their span as a reflection across a line at some angle, not as a sign
-// on each function, and no sign sequence of the two describes it (TOSCA-5k's cat5 and michael18
-// under Belkin-Sun-Wang: neither coordinate of the pair passes the E_i test). Rotating the
+// on each function, and no sign sequence of the two describes it (neither coordinate of the
+// pair passes the E_i test; docs/method.md, "Defaults"). Rotating the
 // pair's coordinates by that angle makes one of them negative and the other positive. A
 // rotation within a pair keeps every distance between signatures, so the identity match and
 // every nearest-neighbour search keep their meaning.

@@ -8,10 +8,9 @@ namespace gisym {
 
 // Simplifies the triangle mesh V (#V x 3), F (#F x 3; validated, one connected component) to
 // about `target` vertices by CGAL's edge collapse, shortest edge first, each edge collapsed to
-// its midpoint: the triangles come out nearly equilateral (on a 156k-vertex camel simplified to
-// 10k, no angle under 10 degrees, median smallest angle 45), which the Laplacians want, and the
+// its midpoint: the triangles come out nearly equilateral, which the Laplacians want, and the
 // topology is kept (CGAL collapses no edge that would change it). Midpoints smooth the surface a
-// little (the camel lost 2.5% of its area). Outputs Vc (#Vc x 3, units of V) and Fc (#Fc x 3).
+// little (docs/method.md, "Defaults"). Outputs Vc (#Vc x 3, units of V) and Fc (#Fc x 3).
 // Returns false, and leaves Vc, Fc empty, when the mesh cannot be simplified as it is: when
 // making it an oriented halfedge mesh would cut it (a non-orientable or pinched surface) or when
 // it has no more than `target` vertices.
