@@ -90,7 +90,7 @@ def test_help_lists_the_common_options_and_help_all_every_one(gisym_bin, tmp_pat
     assert set(recorded) == set(every), "recorded, not in --help-all: %s; the reverse: %s" % (
         sorted(set(recorded) - set(every)), sorted(set(every) - set(recorded)))
     for name, default in every.items():
-        if name in recorded and not isinstance(recorded[name], (dict, list)):
+        if not isinstance(recorded[name], (dict, list)):
             value = recorded[name]
             text = ("true" if value else "false") if isinstance(value, bool) else str(value)
             assert text == default or _same_number(text, default), "%s: report %s, --help-all [%s]" % (name, text, default)

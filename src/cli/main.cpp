@@ -300,7 +300,9 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (args.empty()) throw UsageError{"no command (usage: gisym detect MESH [-o DIR] [options]; see gisym --help)"};
-    if (args[0] == "--help" || args[0] == "-h" || args[0] == "help" || args[0] == "--help-all") {
+    // --help-all: every detect option; the other spellings: the common ones.
+    const auto asks_help = [](const std::string& a) { return a == "--help" || a == "-h" || a == "--help-all"; };
+    if (asks_help(args[0]) || args[0] == "help") {
       print_help(args[0] == "--help-all");
       return kExitOk;
     }
@@ -311,7 +313,7 @@ int main(int argc, char** argv) {
     if (args[0] == "detect" || args[0] == "eval") {
       const std::vector<std::string> rest(args.begin() + 1, args.end());
       for (const auto& a : rest)
-        if (a == "--help" || a == "-h" || a == "--help-all") {
+        if (asks_help(a)) {
           print_help(a == "--help-all");
           return kExitOk;
         }
