@@ -36,58 +36,23 @@ std::vector<int> subsample(const std::vector<int>& items, int count) {
   return out;
 }
 
-// The scoring context: the signature (every vertex) and two query sets: all the queries (for
-// scores) and a subsample of them (for the many maps sign refinement needs).
-struct Scorer {
+// The samples every score sums over: the signature (every vertex) and two query sets, all the
+// queries (for scores) and a coarse subsample of them (for the many maps sign refinement needs).
+struct QuerySamples {
   const Eigen::MatrixXd& s;
   const Eigen::VectorXd& w;
   const std::vector<int>& queries;
   std::vector<int> coarse_positions;  // positions in `queries` of ...
   std::vector<int> coarse;            // ... a subsample of the queries
   std::vector<int> rest_positions;    // positions in `queries` of the others
-  RowMatrix rows;                     // the signature, row-major
-  // The map each sign sequence induces on the queries, found in two parts: on the coarse
-  // queries (all that sign refinement needs), and on the others when a score needs them all.
-  // Sign refinement meets the same sequences again and again, and most end up scored.
-  struct InducedMap {
-    Eigen::VectorXi image;  // image[r] = T(queries[r]), where found
-    bool coarse = false, rest = false;
-  };
-  mutable std::map<SignSequence, InducedMap> induced;
 
-  const Eigen::MatrixXd& basis;
-  const Eigen::VectorXd& basis_evals;
-  const OrientationFeatures* orientation;
-
-  Scorer(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count,
-         const Eigen::MatrixXd& basis_, const Eigen::VectorXd& basis_evals_, const OrientationFeatures* orientation_)
+  QuerySamples(const Eigen::MatrixXd& s_, const Eigen::VectorXd& w_, const std::vector<int>& q_, int coarse_count)
       : s(s_), w(w_), queries(q_), coarse_positions(sample_vertices(static_cast<int>(q_.size()), coarse_count)),
-        coarse(subsample(q_, coarse_count)), rows(s_), basis(basis_),
-        basis_evals(basis_evals_), orientation(orientation_) {
+        coarse(subsample(q_, coarse_count)) {
     std::vector<bool> in_coarse(queries.size(), false);
     for (const int r : coarse_positions) in_coarse[static_cast<size_t>(r)] = true;
     for (size_t r = 0; r < queries.size(); ++r)
       if (!in_coarse[r]) rest_positions.push_back(static_cast<int>(r));
-  }
-
-  // The map the signs induce on the coarse queries (all: false) or on every query (true), as
-  // images of the queries (positions in `queries`; only the coarse ones' are set when all is
-  // false). Nearest neighbours exact: all pairs, faster than a kd-tree in d dimensions and for
-  // the far-off queries of wrong sequences.
-  const Eigen::VectorXi& induced_map(const SignSequence& signs, bool all) const {
-    InducedMap& m = induced[signs];
-    if (m.image.size() == 0) m.image.setZero(static_cast<Eigen::Index>(queries.size()));
-    const auto find = [&](const std::vector<int>& positions) {
-      std::vector<int> on;
-      for (const int r : positions) on.push_back(queries[static_cast<size_t>(r)]);
-      Eigen::VectorXi nearest;
-      Eigen::VectorXd d2;
-      all_pairs_nearest(signed_queries(s, on, signs), rows, nearest, d2);
-      m.image(positions) = nearest;
-    };
-    if (!m.coarse) find(coarse_positions), m.coarse = true;
-    if (all && !m.rest) find(rest_positions), m.rest = true;
-    return m.image;
   }
 
   // Per coordinate c, <s_c, s_c o T> / <s_c, s_c> over `on`: +1 if T keeps eigenfunction c,
@@ -101,50 +66,83 @@ struct Scorer {
     }
     return num.cwiseQuotient(den);
   }
-
-  Candidate evaluate(const SignSequence& signs, const std::string& source) const {
-    return evaluate_map(signs, source, induced_map(signs, true));
+  // The sign sequence a map reads as: - where it negates a coordinate (correlations over `on`).
+  SignSequence signs_of(const Eigen::VectorXi& map, const std::vector<int>& on) const {
+    const Eigen::VectorXd corr = correlations(map, on);
+    SignSequence signs(static_cast<size_t>(s.cols()));
+    for (size_t i = 0; i < signs.size(); ++i) signs[i] = corr[static_cast<Eigen::Index>(i)] < 0 ? -1 : 1;
+    return signs;
   }
+};
+
+// Whether two candidates' maps nearly agree: their images differ, in signature space, by less
+// than a fifth of how far either map moves the points (sequences that differ only in
+// unreliable, small coordinates give the same symmetry twice).
+bool same_map(const QuerySamples& q, const Candidate& a, const Candidate& b) {
+  const Eigen::VectorXi& ta = a.query_map;
+  const Eigen::VectorXi& tb = b.query_map;
+  double between = 0, moved_a = 0, moved_b = 0;
+  for (size_t r = 0; r < q.queries.size(); ++r) {
+    const int v = q.queries[r];
+    const Eigen::Index k = static_cast<Eigen::Index>(r);
+    between += q.w[v] * (q.s.row(ta[k]) - q.s.row(tb[k])).squaredNorm();
+    moved_a += q.w[v] * (q.s.row(ta[k]) - q.s.row(v)).squaredNorm();
+    moved_b += q.w[v] * (q.s.row(tb[k]) - q.s.row(v)).squaredNorm();
+  }
+  return between < 0.2 * std::min(moved_a, moved_b);
+}
+
+// Whether two maps are one symmetry: they agree (images closer to each other, in signature
+// space, than half of how far the first moves the point) on most of the queries' area. A map
+// that agrees with a better one on most of the shape is a worse version of it (one limb mapped
+// differently, say), not another symmetry; distinct symmetries agree only near fixed sets.
+bool same_symmetry(const QuerySamples& q, const Candidate& a, const Candidate& b) {
+  double agree = 0, total = 0;
+  for (size_t r = 0; r < q.queries.size(); ++r) {
+    const int v = q.queries[r];
+    const Eigen::Index k = static_cast<Eigen::Index>(r);
+    total += q.w[v];
+    if ((q.s.row(a.query_map[k]) - q.s.row(b.query_map[k])).squaredNorm() <
+        0.25 * (q.s.row(a.query_map[k]) - q.s.row(v)).squaredNorm())
+      agree += q.w[v];
+  }
+  return agree > 0.5 * total;
+}
+
+// Section 3's scores of a map of the queries: E(S), the normalised score, the sign consistency,
+// the fixed share, the retention and the coordinate score.
+struct MapScores {
+  const QuerySamples& q;
+  const Eigen::MatrixXd& basis;
+  const Eigen::VectorXd& basis_evals;
 
   // The scores of the map `map` (the images of the queries) read as the sequence `signs`.
-  Candidate evaluate_map(const SignSequence& signs, const std::string& source, const Eigen::VectorXi& map) const {
+  Candidate score(const SignSequence& signs, const std::string& source, const Eigen::VectorXi& map) const {
+    const std::vector<int>& queries = q.queries;
     Candidate c;
     c.signs = signs;
     c.source = source;
     c.query_map = map;
-    const RowMatrix signed_rows = signed_queries(s, queries, signs);
+    const RowMatrix signed_rows = signed_queries(q.s, queries, signs);
     c.energy = 0;
     for (size_t r = 0; r < queries.size(); ++r) {
       const Eigen::Index k = static_cast<Eigen::Index>(r);
-      c.energy += w[queries[r]] * (signed_rows.row(k) - s.row(map[k])).squaredNorm();
+      c.energy += q.w[queries[r]] * (signed_rows.row(k) - q.s.row(map[k])).squaredNorm();
     }
-    c.identity = identity_energy(s, w, queries, signs);
+    c.identity = identity_energy(q.s, q.w, queries, signs);
     c.score = c.identity > 0 ? c.energy / c.identity : 1.0;
-    const Eigen::VectorXd corr = correlations(map, queries);
+    const Eigen::VectorXd corr = q.correlations(map, queries);
     double agree = 0;
     for (size_t i = 0; i < signs.size(); ++i) agree += signs[i] * corr[static_cast<Eigen::Index>(i)];
     c.consistency = agree / static_cast<double>(signs.size());
     double fixed = 0, total = 0;
     for (size_t r = 0; r < queries.size(); ++r) {
-      total += w[queries[r]];
-      if (map[static_cast<Eigen::Index>(r)] == queries[r]) fixed += w[queries[r]];
+      total += q.w[queries[r]];
+      if (map[static_cast<Eigen::Index>(r)] == queries[r]) fixed += q.w[queries[r]];
     }
     c.fixed = fixed / total;
     c.retention = retention(map);
-    std::vector<double> per;
-    for (size_t i = 0; i < signs.size(); ++i) {
-      if (signs[i] > 0) continue;
-      double num = 0, den = 0;
-      for (size_t r = 0; r < queries.size(); ++r) {
-        const int q = queries[r];
-        const double a = s(q, static_cast<Eigen::Index>(i)), b = s(map[static_cast<Eigen::Index>(r)], static_cast<Eigen::Index>(i));
-        num += w[q] * (a + b) * (a + b);
-        den += w[q] * 4 * a * a;
-      }
-      per.push_back(num / den);
-    }
-    std::sort(per.begin(), per.end());
-    c.coordinate_score = per.empty() ? 1.0 : per[per.size() / 2];
+    c.coordinate_score = coordinate_score(signs, map);
     return c;
   }
 
@@ -153,8 +151,8 @@ struct Scorer {
   double retention(const Eigen::VectorXi& map) const {
     const Eigen::Index K = basis.cols();
     if (K == 0) return 0;
-    const Eigen::VectorXd weights = w(queries);
-    const Eigen::MatrixXd C = basis(queries, Eigen::all).transpose() * weights.asDiagonal() * basis(map, Eigen::all);
+    const Eigen::VectorXd weights = q.w(q.queries);
+    const Eigen::MatrixXd C = basis(q.queries, Eigen::all).transpose() * weights.asDiagonal() * basis(map, Eigen::all);
     double sum = 0;
     for (Eigen::Index k = 0; k < K; ++k) {
       double own = 0, all = 0;
@@ -168,57 +166,105 @@ struct Scorer {
     return sum / static_cast<double>(K);
   }
 
-  // Whether two candidates' maps nearly agree: their images differ, in signature space, by less
-  // than a fifth of how far either map moves the points (sequences that differ only in
-  // unreliable, small coordinates give the same symmetry twice).
-  bool same_map(const Candidate& a, const Candidate& b) const {
-    const Eigen::VectorXi& ta = a.query_map;
-    const Eigen::VectorXi& tb = b.query_map;
-    double between = 0, moved_a = 0, moved_b = 0;
-    for (size_t r = 0; r < queries.size(); ++r) {
-      const int q = queries[r];
-      const Eigen::Index k = static_cast<Eigen::Index>(r);
-      between += w[q] * (s.row(ta[k]) - s.row(tb[k])).squaredNorm();
-      moved_a += w[q] * (s.row(ta[k]) - s.row(q)).squaredNorm();
-      moved_b += w[q] * (s.row(tb[k]) - s.row(q)).squaredNorm();
+  // The median, over the coordinates the signs negate, of |s_c + s_c o T|^2 / |2 s_c|^2: 0 where
+  // T negates them exactly, 1 where it keeps them.
+  double coordinate_score(const SignSequence& signs, const Eigen::VectorXi& map) const {
+    std::vector<double> per;
+    for (size_t i = 0; i < signs.size(); ++i) {
+      if (signs[i] > 0) continue;
+      double num = 0, den = 0;
+      for (size_t r = 0; r < q.queries.size(); ++r) {
+        const int v = q.queries[r];
+        const double a = q.s(v, static_cast<Eigen::Index>(i)), b = q.s(map[static_cast<Eigen::Index>(r)], static_cast<Eigen::Index>(i));
+        num += q.w[v] * (a + b) * (a + b);
+        den += q.w[v] * 4 * a * a;
+      }
+      per.push_back(num / den);
     }
-    return between < 0.2 * std::min(moved_a, moved_b);
+    std::sort(per.begin(), per.end());
+    return per.empty() ? 1.0 : per[per.size() / 2];
+  }
+};
+
+// Section 4's maps: the map each sign sequence induces on the queries (the nearest neighbour of
+// the signed signature), and sign refinement. Found in two parts: on the coarse queries (all
+// that sign refinement needs), and on the others when a score needs them all; sign refinement
+// meets the same sequences again and again, and most end up scored.
+class SignSequenceMaps {
+ public:
+  SignSequenceMaps(const QuerySamples& q, const MapScores& scores) : q_(q), scores_(scores), rows_(q.s) {}
+
+  // The sequence's induced map, scored.
+  Candidate evaluate(const SignSequence& signs, const std::string& source) const {
+    return scores_.score(signs, source, induced_map(signs, true));
   }
 
-  // Whether two maps are one symmetry: they agree (images closer to each other, in signature
-  // space, than half of how far the first moves the point) on most of the queries' area. A map
-  // that agrees with a better one on most of the shape is a worse version of it (one limb mapped
-  // differently, say), not another symmetry; distinct symmetries agree only near fixed sets.
-  bool same_symmetry(const Candidate& a, const Candidate& b) const {
-    double agree = 0, total = 0;
-    for (size_t r = 0; r < queries.size(); ++r) {
-      const int q = queries[r];
-      const Eigen::Index k = static_cast<Eigen::Index>(r);
-      total += w[q];
-      if ((s.row(a.query_map[k]) - s.row(b.query_map[k])).squaredNorm() < 0.25 * (s.row(a.query_map[k]) - s.row(q)).squaredNorm())
-        agree += w[q];
+  // Alternates "map from the signs" and "signs from the map" (on the coarse queries) until the
+  // signs are a fixed point: an exact symmetry's sequence is one, and a sequence that is right on
+  // the robust low coordinates pulls the others into place.
+  SignSequence refine(SignSequence signs, int iterations) const {
+    for (int it = 0; it < iterations; ++it) {
+      const SignSequence next = q_.signs_of(induced_map(signs, false)(q_.coarse_positions), q_.coarse);
+      if (next == signs || is_identity(next)) break;
+      signs = next;
     }
-    return agree > 0.5 * total;
+    return signs;
   }
+
+ private:
+  struct InducedMap {
+    Eigen::VectorXi image;  // image[r] = T(queries[r]), where found
+    bool coarse = false, rest = false;
+  };
+
+  // The map the signs induce on the coarse queries (all: false) or on every query (true), as
+  // images of the queries (positions in `queries`; only the coarse ones' are set when all is
+  // false). Nearest neighbours exact: all pairs, faster than a kd-tree in d dimensions and for
+  // the far-off queries of wrong sequences.
+  const Eigen::VectorXi& induced_map(const SignSequence& signs, bool all) const {
+    InducedMap& m = induced_[signs];
+    if (m.image.size() == 0) m.image.setZero(static_cast<Eigen::Index>(q_.queries.size()));
+    const auto find = [&](const std::vector<int>& positions) {
+      std::vector<int> on;
+      for (const int r : positions) on.push_back(q_.queries[static_cast<size_t>(r)]);
+      Eigen::VectorXi nearest;
+      Eigen::VectorXd d2;
+      all_pairs_nearest(signed_queries(q_.s, on, signs), rows_, nearest, d2);
+      m.image(positions) = nearest;
+    };
+    if (!m.coarse) find(q_.coarse_positions), m.coarse = true;
+    if (all && !m.rest) find(q_.rest_positions), m.rest = true;
+    return m.image;
+  }
+
+  const QuerySamples& q_;
+  const MapScores& scores_;
+  const RowMatrix rows_;  // the signature, row-major
+  mutable std::map<SignSequence, InducedMap> induced_;
+};
+
+// A candidate's map refined in the eigenbasis (the functional map's rounds on the coarse
+// queries, then every query mapped among the queries), scored as a functional map and, with
+// orientation features, classified as a reflection or a rotation.
+struct EigenbasisRefinement {
+  const QuerySamples& q;
+  const MapScores& scores;
+  const OrientationFeatures* orientation;
 
   // The images of the coarse queries under the candidate's map: where its refinement starts.
   Eigen::VectorXi coarse_start(const Candidate& c) const {
-    Eigen::VectorXi start(static_cast<Eigen::Index>(coarse.size()));
-    for (size_t r = 0; r < coarse.size(); ++r) start[static_cast<Eigen::Index>(r)] = c.query_map[coarse_positions[r]];
+    Eigen::VectorXi start(static_cast<Eigen::Index>(q.coarse.size()));
+    for (size_t r = 0; r < q.coarse.size(); ++r) start[static_cast<Eigen::Index>(r)] = c.query_map[q.coarse_positions[r]];
     return start;
   }
 
-  // The candidate's map refined in the eigenbasis (the rounds on the coarse queries, then every
-  // query mapped among the queries), as a map of orientation `sign` (-1 reverses, +1 preserves,
-  // 0 not compared), its signs read back from the refined map.
+  // The refined map, of orientation `sign` (-1 reverses, +1 preserves, 0 not compared), its
+  // signs read back from the refined map.
   Candidate refined(const Candidate& c, const MapRefinementOptions& options, int sign) const {
     const Orientation oriented{orientation, sign};
-    RefinedMap r = refine_map_on(basis, w, coarse, coarse_start(c), options, oriented);
-    r.image = map_among(basis, r.C, queries, oriented);
-    const Eigen::VectorXd corr = correlations(r.image, queries);
-    SignSequence signs(c.signs.size());
-    for (size_t i = 0; i < signs.size(); ++i) signs[i] = corr[static_cast<Eigen::Index>(i)] < 0 ? -1 : 1;
-    Candidate out = evaluate_map(signs, c.source + "+zoomout", r.image);
+    RefinedMap r = refine_map_on(scores.basis, q.w, q.coarse, coarse_start(c), options, oriented);
+    r.image = map_among(scores.basis, r.C, q.queries, oriented);
+    Candidate out = scores.score(q.signs_of(r.image, q.queries), c.source + "+zoomout", r.image);
     out.score = functional_score(r.C, r.image);
     if (orientation) {
       out.orientation_measure = orientation_measure(r.C, r.image);
@@ -234,15 +280,15 @@ struct Scorer {
   // clearly (an egg's half-turn) stays what it is.
   double orientation_measure(const Eigen::MatrixXd& C, const Eigen::VectorXi& map) const {
     // One product for all the queries (a row times a matrix is a slow matrix-vector product).
-    const Eigen::MatrixXd carried = orientation->values(queries, Eigen::all) * orientation_transform(C, orientation->functions, 1);
+    const Eigen::MatrixXd carried = orientation->values(q.queries, Eigen::all) * orientation_transform(C, orientation->functions, 1);
     double cross = 0, moved = 0, predicted = 0;
-    for (size_t r = 0; r < queries.size(); ++r) {
-      const int q = queries[r];
+    for (size_t r = 0; r < q.queries.size(); ++r) {
+      const int v = q.queries[r];
       const Eigen::Index k = static_cast<Eigen::Index>(r);
       const auto image = orientation->values.row(map[k]);
-      cross += w[q] * image.dot(carried.row(k));
-      moved += w[q] * image.squaredNorm();
-      predicted += w[q] * carried.row(k).squaredNorm();
+      cross += q.w[v] * image.dot(carried.row(k));
+      moved += q.w[v] * image.squaredNorm();
+      predicted += q.w[v] * carried.row(k).squaredNorm();
     }
     return moved > 0 && predicted > 0 ? cross / std::sqrt(moved * predicted) : 0.0;
   }
@@ -253,32 +299,18 @@ struct Scorer {
   // identity; unlike E(S), it does not penalise eigenfunctions that T mixes rather than negates.
   // A C within rounding of the identity (a map that collapsed to it) has no such ratio: 1.
   double functional_score(const Eigen::MatrixXd& C, const Eigen::VectorXi& map) const {
-    const Eigen::ArrayXd inv = basis_evals.array().inverse();
-    const Eigen::MatrixXd moved = basis(queries, Eigen::all) * C;  // one product, as above
+    const Eigen::MatrixXd& basis = scores.basis;
+    const Eigen::ArrayXd inv = scores.basis_evals.array().inverse();
+    const Eigen::MatrixXd moved = basis(q.queries, Eigen::all) * C;  // one product, as above
     double num = 0, den = 0, scale = 0;
-    for (size_t r = 0; r < queries.size(); ++r) {
-      const int q = queries[r];
+    for (size_t r = 0; r < q.queries.size(); ++r) {
+      const int v = q.queries[r];
       const Eigen::Index k = static_cast<Eigen::Index>(r);
-      num += w[q] * ((moved.row(k) - basis.row(map[k])).array().square() * inv.transpose()).sum();
-      den += w[q] * ((moved.row(k) - basis.row(q)).array().square() * inv.transpose()).sum();
-      scale += w[q] * (basis.row(q).array().square() * inv.transpose()).sum();
+      num += q.w[v] * ((moved.row(k) - basis.row(map[k])).array().square() * inv.transpose()).sum();
+      den += q.w[v] * ((moved.row(k) - basis.row(v)).array().square() * inv.transpose()).sum();
+      scale += q.w[v] * (basis.row(v).array().square() * inv.transpose()).sum();
     }
     return den > 1e-12 * scale ? num / den : 1.0;
-  }
-
-  // Alternates "map from the signs" and "signs from the map" (on the coarse queries) until the
-  // signs are a fixed point: an exact symmetry's sequence is one, and a sequence that is right on
-  // the robust low coordinates pulls the others into place.
-  SignSequence refine(SignSequence signs, int iterations) const {
-    for (int it = 0; it < iterations; ++it) {
-      const Eigen::VectorXi map = induced_map(signs, false)(coarse_positions);
-      const Eigen::VectorXd corr = correlations(map, coarse);
-      SignSequence next(signs.size());
-      for (size_t i = 0; i < signs.size(); ++i) next[i] = corr[static_cast<Eigen::Index>(i)] < 0 ? -1 : 1;
-      if (next == signs || is_identity(next)) break;
-      signs = next;
-    }
-    return signs;
   }
 };
 
@@ -316,15 +348,15 @@ std::vector<SignSequence> best_sequences(const Eigen::MatrixXd& s, const Eigen::
 // The candidate sign sequences, each scored once (the identity left out).
 class CandidatePool {
  public:
-  CandidatePool(const Scorer& scorer, int refine_iterations) : scorer_(scorer), refine_iterations_(refine_iterations) {}
+  CandidatePool(const SignSequenceMaps& maps, int refine_iterations) : maps_(maps), refine_iterations_(refine_iterations) {}
   void add(const SignSequence& signs, const std::string& source) {
     if (is_identity(signs) || pool_.count(signs)) return;
-    pool_.emplace(signs, scorer_.evaluate(signs, source));
+    pool_.emplace(signs, maps_.evaluate(signs, source));
   }
-  // `signs` and their sign refinement (Scorer::refine).
+  // `signs` and their sign refinement (SignSequenceMaps::refine).
   void add_refined(const SignSequence& signs, const std::string& source) {
     add(signs, source);
-    add(scorer_.refine(signs, refine_iterations_), source + "+refined");
+    add(maps_.refine(signs, refine_iterations_), source + "+refined");
   }
   std::vector<Candidate> list() const {
     std::vector<Candidate> out;
@@ -333,7 +365,7 @@ class CandidatePool {
   }
 
  private:
-  const Scorer& scorer_;
+  const SignSequenceMaps& maps_;
   const int refine_iterations_;
   std::map<SignSequence, Candidate> pool_;
 };
@@ -414,7 +446,7 @@ struct Gates {
 // The first `count` candidates of `list` (ranked) whose maps differ from every earlier one's
 // (same_map; with `symmetries`, same_symmetry), and that pass `filter`.
 template <typename Filter>
-std::vector<int> distinct(const Scorer& scorer, const std::vector<Candidate>& list, int count, Filter filter,
+std::vector<int> distinct(const QuerySamples& samples, const std::vector<Candidate>& list, int count, Filter filter,
                           bool symmetries = false) {
   std::vector<int> picked;
   for (size_t k = 0; k < list.size() && static_cast<int>(picked.size()) < count; ++k) {
@@ -422,7 +454,7 @@ std::vector<int> distinct(const Scorer& scorer, const std::vector<Candidate>& li
     bool repeat = false;
     for (const int p : picked) {
       const Candidate& earlier = list[static_cast<size_t>(p)];
-      repeat = repeat || (symmetries ? scorer.same_symmetry(earlier, list[k]) : scorer.same_map(earlier, list[k]));
+      repeat = repeat || (symmetries ? same_symmetry(samples, earlier, list[k]) : same_map(samples, earlier, list[k]));
     }
     if (!repeat) picked.push_back(static_cast<int>(k));
   }
@@ -434,9 +466,8 @@ std::vector<int> distinct(const Scorer& scorer, const std::vector<Candidate>& li
 // map: sequences that induce the same start map (compositions often do) are refined once.
 class CandidateRefinement {
  public:
-  CandidateRefinement(const Scorer& scorer, const Gates& gates, const QueryMapDistortion& distortion,
-                      const OrientationFeatures* orientation)
-      : scorer_(scorer), gates_(gates), distortion_(distortion), orientation_(orientation) {}
+  CandidateRefinement(const EigenbasisRefinement& eigenbasis, const Gates& gates, const QueryMapDistortion& distortion)
+      : eigenbasis_(eigenbasis), gates_(gates), distortion_(distortion) {}
 
   void clear() {
     refined.clear();
@@ -451,7 +482,7 @@ class CandidateRefinement {
     std::vector<Key> keys;  // per candidate and start
     std::vector<std::pair<Key, const Candidate*>> new_refinements;
     for (const Candidate& c : candidates) {
-      const Eigen::VectorXi start = scorer_.coarse_start(c);
+      const Eigen::VectorXi start = eigenbasis_.coarse_start(c);
       const std::vector<int> start_map(start.data(), start.data() + start.size());
       for (const int first : starts) {
         Key key(first, start_map);
@@ -494,20 +525,19 @@ class CandidateRefinement {
     unnamed.source.clear();
     MapRefinementOptions rounds = refinement;
     rounds.first = first;
-    Candidate r = measure(scorer_.refined(unnamed, rounds, 0));
+    Candidate r = measure(eigenbasis_.refined(unnamed, rounds, 0));
     r.collapse_stopped = rounds.collapse_stop > 0;
-    if (orientation_ && gates_.commutes(r)) {
-      Candidate pulled = measure(scorer_.refined(r, rounds, -1));
+    if (eigenbasis_.orientation && gates_.commutes(r)) {
+      Candidate pulled = measure(eigenbasis_.refined(r, rounds, -1));
       pulled.collapse_stopped = r.collapse_stopped;
       if (gates_.eligible(pulled) && pulled.orientation < 0) r = std::move(pulled);
     }
     return r;
   }
 
-  const Scorer& scorer_;
+  const EigenbasisRefinement& eigenbasis_;
   const Gates& gates_;
   const QueryMapDistortion& distortion_;
-  const OrientationFeatures* orientation_;
   std::map<Key, Candidate> done_;
 };
 
@@ -521,21 +551,22 @@ double best_retention(const DetectionResult& result, const Gates& gates) {
 // then the symmetries picked into `result`: refined ones within max_retention_gap of the first's
 // retention only, left out before the max_symmetries are picked, not after, so that they take no
 // place.
-void refine_compose_pick(CandidatePool& pool, CandidateRefinement& refinement, const Scorer& scorer, const Gates& gates,
+void refine_compose_pick(CandidatePool& pool, CandidateRefinement& refinement, const SignSequenceMaps& maps,
+                         const QuerySamples& samples, const Gates& gates,
                          const MapRefinementOptions& rounds, DetectionResult& result) {
   const DetectionOptions& options = gates.options;
   refinement.clear();
   if (gates.refining) {
     const std::vector<Candidate> list = gates.ranked(pool.list());
     std::vector<Candidate> distinct_best;
-    for (const int k : distinct(scorer, list, options.refine_candidates, [](const Candidate&) { return true; }))
+    for (const int k : distinct(samples, list, options.refine_candidates, [](const Candidate&) { return true; }))
       distinct_best.push_back(list[static_cast<size_t>(k)]);
     refinement.refine(distinct_best, rounds);
   }
   auto current = [&]() { return gates.ranked(gates.refining ? refinement.refined : pool.list()); };
   const std::vector<Candidate> list = current();
   std::vector<SignSequence> good;
-  for (const int p : distinct(scorer, list, options.max_symmetries, [&](const Candidate& c) { return gates.composable(c); }))
+  for (const int p : distinct(samples, list, options.max_symmetries, [&](const Candidate& c) { return gates.composable(c); }))
     good.push_back(list[static_cast<size_t>(p)].signs);
   std::vector<Candidate> compositions;
   for (size_t a = 0; a < good.size(); ++a)
@@ -543,12 +574,12 @@ void refine_compose_pick(CandidatePool& pool, CandidateRefinement& refinement, c
       const SignSequence signs = compose(good[a], good[b]);
       if (is_identity(signs)) continue;
       if (!gates.refining) pool.add_refined(signs, "composition");
-      else compositions.push_back(scorer.evaluate(signs, "composition"));
+      else compositions.push_back(maps.evaluate(signs, "composition"));
     }
   if (gates.refining) refinement.refine(compositions, rounds);
   result.candidates = current();
   const double best = best_retention(result, gates);
-  result.symmetries = distinct(scorer, result.candidates, options.max_symmetries, [&](const Candidate& c) {
+  result.symmetries = distinct(samples, result.candidates, options.max_symmetries, [&](const Candidate& c) {
     return gates.eligible(c) && (!gates.refining || c.retention >= best - options.max_retention_gap);
   }, true);
 }
@@ -556,13 +587,13 @@ void refine_compose_pick(CandidatePool& pool, CandidateRefinement& refinement, c
 // How close each reported symmetry came to the gates it passed, and to the next candidate: the
 // one reported after it, else the best one not reported that is another symmetry than every
 // reported one.
-std::vector<GateMargins> gate_margins(const DetectionResult& result, const Scorer& scorer, const Gates& gates) {
+std::vector<GateMargins> gate_margins(const DetectionResult& result, const QuerySamples& samples, const Gates& gates) {
   const DetectionOptions& options = gates.options;
   int runner_up = -1;
   for (size_t k = 0; k < result.candidates.size() && runner_up < 0 && !result.symmetries.empty(); ++k) {
     const Candidate& c = result.candidates[k];
     bool other = !c.kept && !is_identity(c.signs);
-    for (const int s : result.symmetries) other = other && !scorer.same_symmetry(result.candidates[static_cast<size_t>(s)], c);
+    for (const int s : result.symmetries) other = other && !same_symmetry(samples, result.candidates[static_cast<size_t>(s)], c);
     if (other) runner_up = static_cast<int>(k);
   }
   const auto key = [&](int k) { return gates.report_key(result.candidates[static_cast<size_t>(k)]); };
@@ -607,19 +638,21 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
                                   const QueryMapFixedRegion& fixed_region) {
   DetectionResult result;
   if (orientation && orientation->functions < 2) orientation = nullptr;
-  const Scorer scorer(signature, weights, queries, 1000, eigenbasis, eigenvalues, orientation);
+  const QuerySamples samples(signature, weights, queries, 1000);
+  const MapScores scores{samples, eigenbasis, eigenvalues};
+  const SignSequenceMaps maps(samples, scores);
 
   // Sections 4.1 and 4.2 (on the coarse queries): potentially negative eigenfunctions, coupling, groups.
-  result.eigenfunctions = negative_eigenfunctions(signature, weights, scorer.coarse, options.negative_threshold);
+  result.eigenfunctions = negative_eigenfunctions(signature, weights, samples.coarse, options.negative_threshold);
   std::vector<int> negative;
   for (const auto& t : result.eigenfunctions)
     if (t.negative) negative.push_back(t.coordinate);
   result.couplings =
-      couple_eigenfunctions(signature, weights, scorer.coarse, negative, options.coupling_threshold);
+      couple_eigenfunctions(signature, weights, samples.coarse, negative, options.coupling_threshold);
   result.groups = coupling_groups(negative, result.couplings);
 
   // The candidates.
-  CandidatePool pool(scorer, options.refine_iterations);
+  CandidatePool pool(maps, options.refine_iterations);
   add_candidates(pool, result.groups, signature, weights, queries, options);
 
   // Their maps refined, gated and picked.
@@ -627,14 +660,15 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   const Gates gates{options, refining, refining && static_cast<bool>(distortion)};
   result.refined = gates.refining;
   result.measured = gates.measured;
-  CandidateRefinement refinement(scorer, gates, distortion, orientation);
-  refine_compose_pick(pool, refinement, scorer, gates, options.refinement, result);
+  const EigenbasisRefinement eigenbasis_refinement{samples, scores, orientation};
+  CandidateRefinement refinement(eigenbasis_refinement, gates, distortion);
+  refine_compose_pick(pool, refinement, maps, samples, gates, options.refinement, result);
   // Nothing passed: once more, the refinement's basis growing only until a map starts to
   // collapse to the identity (DetectionOptions::rescue_collapse_stop).
   if (refining && result.symmetries.empty() && options.rescue_collapse_stop > 0) {
     MapRefinementOptions stopped = options.refinement;
     stopped.collapse_stop = options.rescue_collapse_stop;
-    refine_compose_pick(pool, refinement, scorer, gates, stopped, result);
+    refine_compose_pick(pool, refinement, maps, samples, gates, stopped, result);
   }
 
   // The picked symmetries in their reported order (Gates::report_key). Only their order: which
@@ -650,7 +684,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     std::stable_sort(result.symmetries.begin(), result.symmetries.end(), [&](int a, int b) { return key(a) > key(b); });
   }
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
-  result.margins = gate_margins(result, scorer, gates);
+  result.margins = gate_margins(result, samples, gates);
   if (refining)  // the unrefined pool too, for the report
     for (const Candidate& c : gates.ranked(pool.list())) result.candidates.push_back(c);
   return result;
