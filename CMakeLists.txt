@@ -108,6 +108,26 @@ set_target_properties(gisym_cli PROPERTIES OUTPUT_NAME gisym)
 target_link_libraries(gisym_cli PRIVATE gisym)
 target_compile_definitions(gisym_cli PRIVATE GISYM_VERSION="${PROJECT_VERSION}" GISYM_ARCH="${GISYM_ARCH}")
 
+# The Python package's module gisym._core (nanobind): `pip install .` builds it through
+# scikit-build-core (pyproject.toml), which sets SKBUILD and installs only the package.
+option(GISYM_PYTHON "Build the Python module gisym._core (needs nanobind)" OFF)
+if(GISYM_PYTHON OR SKBUILD)
+  find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+  find_package(nanobind CONFIG REQUIRED)
+  nanobind_add_module(_core NB_STATIC src/python/module.cpp)
+  target_link_libraries(_core PRIVATE gisym)
+  nanobind_add_stub(_core_stub MODULE _core OUTPUT _core.pyi PYTHON_PATH $<TARGET_FILE_DIR:_core> DEPENDS _core)
+endif()
+if(SKBUILD)
+  # The wheel: the package's module, the library beside it, the module's stub.
+  set_target_properties(_core gisym PROPERTIES INSTALL_RPATH "$ORIGIN")
+  install(TARGETS _core gisym LIBRARY DESTINATION gisym)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_core.pyi DESTINATION gisym)
+  return()
+endif()
+
 if(GISYM_BUILD_TESTS)
   enable_testing()
   add_executable(gisym_unit_tests tests/unit_tests.cpp)

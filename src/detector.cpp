@@ -83,7 +83,9 @@ DetectReport Detector::run(const std::string& path) const {
 DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in, const Eigen::MatrixXi& F_in,
                            const ReadInfo& read) const {
   const DetectOptions& o = options_;
+  const StopScope stop_of_run(stop_);
   auto progress = [&](const std::string& m) {
+    stop_point();
     if (progress_) progress_(m);
   };
   if (o.dims < 1) throw Error(ErrorKind::Computation, "options: dims must be at least 1");

@@ -8,6 +8,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 #include "gisym/error.h"
@@ -121,19 +122,32 @@ ErrorSummary summarize_errors(const Eigen::VectorXd& errors) {
 
 Evaluation evaluate_maps(const std::string& mesh_path, const std::vector<std::string>& map_paths,
                          const std::string& truth_path, int max_pairs) {
-  Evaluation e;
-  e.mesh_path = mesh_path, e.truth_path = truth_path, e.map_paths = map_paths;
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   read_mesh(mesh_path, V, F);
+  const int n = static_cast<int>(V.rows());
+  const Eigen::MatrixXi pairs = read_vertex_pairs(truth_path, n);
+  std::vector<Eigen::VectorXi> maps;
+  for (const auto& path : map_paths) maps.push_back(read_vertex_map(path, n));
+  return evaluate_maps(mesh_path, V, F, maps, map_paths, truth_path, pairs, max_pairs);
+}
+
+Evaluation evaluate_maps(const std::string& mesh_path, const Eigen::MatrixXd& V, Eigen::MatrixXi F,
+                         std::vector<Eigen::VectorXi> maps, const std::vector<std::string>& map_names,
+                         const std::string& truth_name, const Eigen::MatrixXi& all_pairs, int max_pairs) {
+  Evaluation e;
+  e.mesh_path = mesh_path, e.truth_path = truth_name, e.map_paths = map_names;
   validate_mesh(mesh_path, V, F, e.mesh);
   const int n = e.mesh.vertices;
-  const Eigen::MatrixXi all_pairs = read_vertex_pairs(truth_path, n);
+  if (maps.size() != map_names.size()) throw std::invalid_argument("evaluate_maps: a name for every map");
+  for (size_t m = 0; m < maps.size(); ++m)
+    if (maps[m].size() != n || (n > 0 && (maps[m].minCoeff() < 0 || maps[m].maxCoeff() >= n)))
+      throw input_error(map_names[m], "not a map of the mesh's " + std::to_string(n) + " vertices");
+  if (all_pairs.rows() == 0 || all_pairs.cols() != 2 || all_pairs.minCoeff() < 0 || all_pairs.maxCoeff() >= n)
+    throw input_error(truth_name, "not pairs (i, j) of the mesh's vertices");
   e.truth_pairs = static_cast<int>(all_pairs.rows());
   const std::vector<int> sample = sample_vertices(e.truth_pairs, max_pairs > 0 ? max_pairs : e.truth_pairs);
   const Eigen::MatrixXi pairs = all_pairs(sample, Eigen::all);
-  std::vector<Eigen::VectorXi> maps;
-  for (const auto& path : map_paths) maps.push_back(read_vertex_map(path, n));
   maps.push_back(Eigen::VectorXi::LinSpaced(n, 0, n - 1));  // the identity, last
 
   const auto start = std::chrono::steady_clock::now();

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "gisym/error.h"
+#include "gisym/parallel.h"
 #include "eigenpairs.h"
 
 namespace gisym {
@@ -31,6 +32,7 @@ class ShiftInvertOperator {
   void perform_op(const double* x_in, double* y_out) const {
     const Eigen::Map<const Eigen::VectorXd> x(x_in, rows());
     Eigen::Map<Eigen::VectorXd> y(y_out, rows());
+    stop_point();
     y = sqrt_mass_.cwiseProduct(solver_.solve(sqrt_mass_.cwiseProduct(x)));
   }
 

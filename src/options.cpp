@@ -223,4 +223,16 @@ const std::vector<OptionSpec>& detect_option_specs() {
   return specs;
 }
 
+const OptionSpec* find_detect_option(const std::string& name) {
+  for (const auto& spec : detect_option_specs())
+    if (spec.name == name) return &spec;
+  return nullptr;
+}
+
+void check_option_bounds(const DetectOptions& options) {
+  if (options.solve_vertices > 0 && options.solve_vertices < least_vertices(options))
+    throw std::invalid_argument("--solve-vertices: expected 0 or at least " + std::to_string(least_vertices(options)) +
+                                " (--dims + 3), got " + std::to_string(options.solve_vertices));
+}
+
 }  // namespace gisym

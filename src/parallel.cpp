@@ -1,5 +1,7 @@
 #include "gisym/parallel.h"
 
+#include "gisym/error.h"
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -10,6 +12,7 @@
 namespace gisym {
 namespace {
 thread_local int current_limit = 0;
+thread_local const std::atomic<bool>* current_stop = nullptr;
 }
 
 int thread_limit() {
@@ -20,14 +23,25 @@ int thread_limit() {
 ThreadLimit::ThreadLimit(int threads) : previous_(current_limit) { current_limit = std::max(threads, 0); }
 ThreadLimit::~ThreadLimit() { current_limit = previous_; }
 
+StopScope::StopScope(const std::atomic<bool>* flag) : previous_(current_stop) { current_stop = flag; }
+StopScope::~StopScope() { current_stop = previous_; }
+
+void stop_point() {
+  if (current_stop && current_stop->load(std::memory_order_relaxed))
+    throw Error(ErrorKind::Interrupted, "interrupted");
+}
+
 void parallel_for(long count, long min_count, const std::function<void(long, long)>& body) {
+  stop_point();
   if (count <= 0) return;
   const long threads = std::max(1L, std::min<long>(thread_limit(), count / std::max(min_count, 1L)));
   if (threads == 1) return body(0, count);
   std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
+  const std::atomic<bool>* stop = current_stop;
   const auto range = [&](long t) {
     try {
       const ThreadLimit serial(1);  // parallel_for within body: on its thread
+      const StopScope stop_of_caller(stop);
       body(count * t / threads, count * (t + 1) / threads);
     } catch (...) {
       errors[static_cast<size_t>(t)] = std::current_exception();
@@ -56,6 +70,7 @@ void parallel_tasks(long count, const std::function<void(long)>& task) {
   parallel_for(std::min<long>(thread_limit(), count), 1, [&](long, long) {
     for (long i = next++; i < count; i = next++) {
       try {
+        stop_point();
         task(i);
       } catch (...) {
         errors[static_cast<size_t>(i)] = std::current_exception();

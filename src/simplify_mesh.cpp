@@ -8,6 +8,7 @@
 
 #include "cgal_surface_mesh.h"
 #include "gisym/error.h"
+#include "gisym/parallel.h"
 
 namespace gisym {
 
@@ -23,7 +24,11 @@ bool simplify_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int targe
     // surface: it is solved as it is.
     if (!to_surface_mesh(V, F, mesh)) return false;
     // About 3 edges a vertex on a closed surface (Euler).
-    const SMS::Count_stop_predicate<SurfaceMesh> stop(3 * static_cast<SurfaceMesh::size_type>(target));
+    const SMS::Count_stop_predicate<SurfaceMesh> count(3 * static_cast<SurfaceMesh::size_type>(target));
+    const auto stop = [&](const auto&... step) {
+      stop_point();  // asked before every collapse: a run on a large mesh stops within it
+      return count(step...);
+    };
     SMS::edge_collapse(mesh, stop,
                        CGAL::parameters::get_cost(SMS::Edge_length_cost<SurfaceMesh>()).get_placement(SMS::Midpoint_placement<SurfaceMesh>()));
   } catch (const CGAL::Failure_exception& e) {

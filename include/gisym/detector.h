@@ -2,6 +2,7 @@
 // signature -> detection -> correspondences. Every stage is also callable on its own.
 #pragma once
 #include <Eigen/Core>
+#include <atomic>
 #include <functional>
 #include <string>
 #include <utility>
@@ -140,6 +141,9 @@ class Detector {
 
   // Progress messages of long stages (one line each, no newline).
   void set_progress(std::function<void(const std::string&)> progress) { progress_ = std::move(progress); }
+  // A flag that stops a run early once set (from another thread): run() then throws gisym::Error
+  // (ErrorKind::Interrupted), within about a second (StopScope in gisym/parallel.h).
+  void set_stop_flag(const std::atomic<bool>* stop) { stop_ = stop; }
 
   // Runs every stage on the mesh file `path`. Throws gisym::Error.
   DetectReport run(const std::string& path) const;
@@ -151,6 +155,7 @@ class Detector {
  private:
   DetectOptions options_;
   std::function<void(const std::string&)> progress_;
+  const std::atomic<bool>* stop_ = nullptr;
 };
 
 }  // namespace gisym

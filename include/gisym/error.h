@@ -9,6 +9,7 @@ namespace gisym {
 enum class ErrorKind {
   Input,        // unreadable or invalid input (exit status 3)
   Computation,  // a numerical stage failed (exit status 4)
+  Interrupted,  // stopped by its caller (StopScope in gisym/parallel.h); the CLI never asks for it
 };
 
 class Error : public std::runtime_error {

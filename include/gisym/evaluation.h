@@ -57,10 +57,21 @@ struct Evaluation {
                                               // vertices (HeatGeodesics::simplified_vertices())
 };
 
+// The pairs evaluate_maps() measures by default (`gisym eval --max-pairs`): one heat solve each,
+// and a share's sampling error at 2000 pairs is about 1%.
+constexpr int kDefaultMaxPairs = 2000;
+
 // Reads the mesh (read_mesh, validate_mesh; several components allowed), the pairs and every map,
 // then measures them on at most `max_pairs` pairs (an evenly strided sample of the file's pairs;
 // 0: all). The time grows with the distinct j: one heat solve each. Throws gisym::Error.
 Evaluation evaluate_maps(const std::string& mesh_path, const std::vector<std::string>& map_paths,
                          const std::string& truth_path, int max_pairs);
+// The same on a mesh, maps and pairs in memory (the Python module's gisym.evaluate): V, F as
+// read_mesh() gives them, maps[m] the images of the #V vertices (named map_names[m] in errors and
+// in Evaluation::map_paths), all_pairs #P x 2. Throws gisym::Error (Input) naming the mesh, a
+// map or the truth when it is invalid.
+Evaluation evaluate_maps(const std::string& mesh_path, const Eigen::MatrixXd& V, Eigen::MatrixXi F,
+                         std::vector<Eigen::VectorXi> maps, const std::vector<std::string>& map_names,
+                         const std::string& truth_name, const Eigen::MatrixXi& all_pairs, int max_pairs);
 
 }  // namespace gisym

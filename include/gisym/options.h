@@ -20,4 +20,11 @@ struct OptionSpec {
 
 const std::vector<OptionSpec>& detect_option_specs();
 
+// The row of the option `name` (without the leading "--"), or nullptr.
+const OptionSpec* find_detect_option(const std::string& name);
+
+// The bounds between options (--solve-vertices against --dims), checked once all are set:
+// throws std::invalid_argument, its message starting with the option's --name.
+void check_option_bounds(const DetectOptions& options);
+
 }  // namespace gisym

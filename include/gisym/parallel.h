@@ -4,6 +4,7 @@
 // every item is computed exactly as on one thread, so the results do not depend on the threads.
 #pragma once
 
+#include <atomic>
 #include <functional>
 
 namespace gisym {
@@ -23,6 +24,22 @@ class ThreadLimit {
  private:
   int previous_;
 };
+
+// A caller's request to stop a run early (Python's Ctrl-C, say): while a StopScope is alive on
+// this thread, parallel_for, parallel_tasks and stop_point() throw gisym::Error
+// (ErrorKind::Interrupted) once *flag is true, on this thread and on the threads they start.
+class StopScope {
+ public:
+  explicit StopScope(const std::atomic<bool>* flag);
+  ~StopScope();
+  StopScope(const StopScope&) = delete;
+  StopScope& operator=(const StopScope&) = delete;
+
+ private:
+  const std::atomic<bool>* previous_;
+};
+// Throws as above when the innermost StopScope's flag is set; for long loops that call neither.
+void stop_point();
 
 // Calls body(begin, end) on contiguous ranges that cover [0, count) once each: one range per
 // thread, on at most thread_limit() threads, each range at least min_count items long (so one

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <set>
+#include <stdexcept>
 #include <new>
 #include <string>
 #include <vector>
@@ -21,10 +22,6 @@
 namespace {
 
 constexpr int kExitOk = 0, kExitUsage = 2, kExitInput = 3, kExitComputation = 4;
-
-// Pairs `gisym eval` measures by default: one heat solve each, and a share's sampling error
-// at 2000 pairs is about 1%.
-constexpr int kDefaultMaxPairs = 2000;
 
 struct UsageError {
   std::string message;
@@ -45,7 +42,7 @@ void print_help(bool all) {
             << "eval: geodesic error of each MAP (a symmetry-<k>.txt, or a directory: each of its maps) against\n"
             << "the ground-truth pairs 'i j' of PAIRS, in units of sqrt(area): mean, median, shares of pairs\n"
             << "within 0.025, 0.05, 0.10, 0.25, and the same for the identity map. --max-pairs N: at most N\n"
-            << "pairs, evenly strided (0: all) [" << kDefaultMaxPairs << "]; --json: print JSON instead.\n\n"
+            << "pairs, evenly strided (0: all) [" << gisym::kDefaultMaxPairs << "]; --json: print JSON instead.\n\n"
             << (all ? "detect options, all of them (default in brackets):\n"
                     : "common detect options (default in brackets; gisym --help-all lists every option):\n");
   const gisym::DetectOptions defaults;
@@ -143,9 +140,7 @@ int detect(const std::vector<std::string>& args) {
       const size_t eq = name.find('=');
       const bool inline_value = eq != std::string::npos;
       if (inline_value) value = name.substr(eq + 1), name = name.substr(0, eq);
-      const gisym::OptionSpec* spec = nullptr;
-      for (const auto& s : gisym::detect_option_specs())
-        if (s.name == name) spec = &s;
+      const gisym::OptionSpec* spec = gisym::find_detect_option(name);
       if (!spec) throw UsageError{"unknown option --" + name + " (see gisym --help)"};
       if (!spec->value_name.empty() && !inline_value) {
         if (k + 1 >= args.size()) throw UsageError{"--" + name + " needs a value (" + spec->value_name + ")"};
@@ -160,10 +155,11 @@ int detect(const std::vector<std::string>& args) {
     }
     meshes.push_back(a);
   }
-  // A bound that depends on another option (--dims), checked once every option is read.
-  if (options.solve_vertices > 0 && options.solve_vertices < gisym::least_vertices(options))
-    throw UsageError{"--solve-vertices: expected 0 or at least " + std::to_string(gisym::least_vertices(options)) +
-                     " (--dims + 3), got " + std::to_string(options.solve_vertices)};
+  try {
+    gisym::check_option_bounds(options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError{e.what()};
+  }
   if (!list.empty()) {
     const std::vector<std::string> listed = read_list(list);
     meshes.insert(meshes.end(), listed.begin(), listed.end());
@@ -224,7 +220,7 @@ int eval(const std::vector<std::string>& args) {
   std::vector<std::string> positional;
   std::string truth;
   bool json = false;
-  int max_pairs = kDefaultMaxPairs;
+  int max_pairs = gisym::kDefaultMaxPairs;
   for (size_t k = 0; k < args.size(); ++k) {
     if (args[k] == "--max-pairs") {
       if (k + 1 >= args.size()) throw UsageError{"--max-pairs needs a count (0: all)"};
