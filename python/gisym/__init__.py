@@ -304,9 +304,4 @@ def evaluate(mesh: MeshLike, maps: Any, truth: Any, max_pairs: int | None = None
     return json.loads(_core.evaluate(name, V, F, arrays, names, truth_name, pairs, int(max_pairs)))
 
 
-def batch(paths: Union[str, os.PathLike, Iterable], out: Union[str, os.PathLike], client: Any = None,
-          **options: Any):
-    """Runs gisym.detect on many meshes with Dask (see gisym._batch.batch)."""
-    from ._batch import batch as run_batch
-
-    return run_batch(paths, out, client=client, **options)
+from ._batch import batch  # noqa: E402  (imports Dask only when called)
