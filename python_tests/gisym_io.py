@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import platform
 import re
 import subprocess
 from pathlib import Path
@@ -42,6 +43,40 @@ def run_gisym(args, cwd=None, timeout=600, binary=None):
         timeout=timeout,
         env=child_env(),
     )
+
+
+def machine_description():
+    """The CPU (its family, model and clock: a virtual machine may name only the vendor), cores
+    and memory, for a benchmark's table."""
+    model = platform.processor() or "unknown CPU"
+    info = {}
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                key, _, value = line.partition(":")
+                info.setdefault(key.strip(), value.strip())  # the first CPU's
+    except OSError:
+        pass
+    model = info.get("model name", model)
+    if "cpu family" in info and "model" in info:
+        model += " (family %s, model %s)" % (info["cpu family"], info["model"])
+    if "cpu MHz" in info:
+        model += " at %.1f GHz" % (float(info["cpu MHz"]) / 1000)
+    try:
+        with open("/proc/meminfo") as f:
+            mem = int(f.readline().split()[1]) / 2**20
+    except OSError:
+        mem = float("nan")
+    return "%s, %d cores, %.0f GiB memory" % (model, os.cpu_count() or 0, mem)
+
+
+def source_revision():
+    """The repository's commit (with -dirty for uncommitted changes), for a benchmark's table."""
+    try:
+        return subprocess.run(["git", "-C", str(REPO), "describe", "--always", "--dirty"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
 
 
 REPORT_MESH_KEYS = ("path", "vertices", "faces", "area", "components")
