@@ -9,6 +9,7 @@ interrupted run resumes); failed meshes are tried again.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -144,12 +145,20 @@ def batch(paths: Union[str, os.PathLike, Iterable], out: Union[str, os.PathLike]
     out.mkdir(parents=True, exist_ok=True)
     dests = [str(out / name) for name in output_names(meshes)]
     own_cluster = None
+    own_config = contextlib.ExitStack()
     if client is None:
+        import dask
         from distributed import Client, LocalCluster
 
         if scheduler:
             client = Client(scheduler)
         else:
+            # Dask starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which makes glibc return
+            # memory at once and gisym 1.5x slower (benchmarks/python.md): left out, for as long as
+            # the cluster lives (its nannies restart killed workers with the config of the time).
+            environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+            environ.pop("MALLOC_TRIM_THRESHOLD_", None)
+            own_config.enter_context(dask.config.set({"distributed.nanny.pre-spawn-environ": environ}))
             own_cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                        processes=True, dashboard_address=None)
             client = Client(own_cluster)
@@ -174,5 +183,6 @@ def batch(paths: Union[str, os.PathLike, Iterable], out: Union[str, os.PathLike]
         if own_cluster is not None:
             client.close()
             own_cluster.close()
+        own_config.close()
     shutil.rmtree(out / ".partial", ignore_errors=True)
     return write_summary([rows[k] for k in range(len(meshes))], out)
