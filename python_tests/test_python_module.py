@@ -244,13 +244,14 @@ def test_random_arrays_never_crash_the_interpreter(tmp_path, seed):
 def test_ctrl_c_stops_a_run(tmp_path):
     """SIGINT during detect: KeyboardInterrupt in the caller, and the interpreter goes on."""
     script = r"""
-import sys, time, gisym
+import sys, threading, gisym
 print("started", flush=True)
 try:
     gisym.detect(sys.argv[1], solve_vertices=0)
     print("finished")
 except KeyboardInterrupt:
     print("interrupted")
+print(len([t for t in threading.enumerate() if t.name == "gisym"]))  # the run has ended, not only its wait
 print(gisym.detect(sys.argv[1], max_symmetries=1).symmetries[0].sign_sequence)
 """
     proc = subprocess.Popen([sys.executable, "-c", script, str(EXAMPLES / "articulated_body.off")],
@@ -260,7 +261,8 @@ print(gisym.detect(sys.argv[1], max_symmetries=1).symmetries[0].sign_sequence)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=300)
     lines = out.split()
-    assert proc.returncode == 0 and lines[0] == "interrupted" and len(lines) == 2, (out, err)
+    assert proc.returncode == 0 and lines[:2] == ["interrupted", "0"] and len(lines) == 3, (out, err)
+    assert "terminate" not in err and "leaked" not in err, err
 
 
 def test_threads_run_meshes_at_once_with_the_same_maps():

@@ -126,6 +126,7 @@ def _stoppable(call, *args):
     """call(*args, stop) on a thread of its own, so that Ctrl-C (KeyboardInterrupt) here sets
     `stop` and the run ends within about a second; the C++ run holds no GIL meanwhile."""
     stop = _core.StopFlag()
+    done = threading.Event()
     box: dict[str, Any] = {}
 
     def target():
@@ -133,16 +134,27 @@ def _stoppable(call, *args):
             box["value"] = call(*args, stop)
         except BaseException as e:  # re-raised on the caller's thread
             box["error"] = e
+        finally:
+            done.set()
 
     worker = threading.Thread(target=target, name="gisym", daemon=True)
     worker.start()
+    # Waits on an Event, not on Thread.join: a KeyboardInterrupt inside join() can leave the thread
+    # marked as finished while it still runs (CPython before 3.13).
     try:
-        while worker.is_alive():
-            worker.join(0.05)
+        while not done.wait(0.05):
+            pass
     except KeyboardInterrupt:
         stop.set()
+        while True:  # a second Ctrl-C meanwhile changes nothing: the run ends within a second
+            try:
+                if done.wait(0.05):
+                    break
+            except KeyboardInterrupt:
+                continue
         worker.join()
         raise
+    worker.join()
     if "error" in box:
         raise box["error"]
     return box["value"]
