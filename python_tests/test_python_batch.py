@@ -124,8 +124,15 @@ def test_a_killed_worker_loses_no_mesh_and_a_rerun_does_no_work(tmp_path, cluste
 
 def test_batch_maps_are_detects(tmp_path, cluster):
     """A mesh's outputs from a batch are those of gisym.detect (byte for byte, the report's
-    facts of the run left out)."""
-    mesh = str(REPO / "examples" / "two_symmetries.off")
+    facts of the run left out); a directory's batch into a folder inside it does not take its
+    own outputs (coloured PLYs) for meshes on a rerun."""
+    (tmp_path / "in").mkdir()
+    mesh = str(tmp_path / "in" / "two_symmetries.off")
+    os.symlink(REPO / "examples" / "two_symmetries.off", mesh)
+    for _ in range(2):
+        table = gisym.batch(tmp_path / "in", tmp_path / "in" / "out", client=cluster, max_symmetries=2, colored=True)
+        assert table["mesh"].tolist() == [mesh]
+    assert list((tmp_path / "in" / "out" / "two_symmetries").glob("symmetry-*.ply"))
     table = gisym.batch([mesh], tmp_path / "out", client=cluster, max_symmetries=2)
     direct = gisym.detect(mesh, max_symmetries=2, threads=1)
     d = tmp_path / "out" / "two_symmetries"

@@ -243,8 +243,10 @@ def test_random_arrays_never_crash_the_interpreter(tmp_path, seed):
 
 def test_ctrl_c_stops_a_run(tmp_path):
     """SIGINT during detect: KeyboardInterrupt in the caller, and the interpreter goes on."""
+    # Python's own SIGINT handler, also where the test runs with SIGINT ignored (a background job).
     script = r"""
-import sys, threading, gisym
+import signal, sys, threading, gisym
+signal.signal(signal.SIGINT, signal.default_int_handler)
 print("started", flush=True)
 try:
     gisym.detect(sys.argv[1], solve_vertices=0)

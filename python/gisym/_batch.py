@@ -140,8 +140,10 @@ def batch(paths: Union[str, os.PathLike, Iterable], out: Union[str, os.PathLike]
 
     _option_pairs(options)  # bad options fail here, not on every worker
     options.setdefault("threads", 1)
-    meshes = mesh_paths(paths)
     out = Path(out)
+    meshes = mesh_paths(paths)
+    if isinstance(paths, (str, os.PathLike)) and Path(paths).is_dir():  # not the outputs of OUT inside it
+        meshes = [m for m in meshes if out.resolve() not in Path(m).resolve().parents]
     out.mkdir(parents=True, exist_ok=True)
     dests = [str(out / name) for name in output_names(meshes)]
     own_cluster = None
