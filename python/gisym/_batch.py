@@ -65,6 +65,13 @@ def summary_of(mesh: str, out: Path, seconds: float | None, reused: bool) -> dic
             "seconds": seconds, "reused": reused}
 
 
+def failed_row(mesh: str, out: str, error: BaseException, seconds: float | None) -> dict:
+    """A summary row for a mesh that failed, with the error's type and message."""
+    return {"mesh": mesh, "output": str(out), "status": "failed", "error": "%s: %s" % (type(error).__name__, error),
+            "vertices": None, "symmetries": None, "score": None, "distortion": None, "seconds": seconds,
+            "reused": False}
+
+
 def detect_one(mesh: str, out: str, options: dict) -> dict:
     """One mesh, on a worker: skipped when its outputs are complete, else detected and committed."""
     from . import Error, detect  # on the worker
@@ -82,9 +89,7 @@ def detect_one(mesh: str, out: str, options: dict) -> dict:
             shutil.rmtree(out)
         os.rename(staging, out)
     except (Error, OSError, ValueError, TypeError, MemoryError) as e:
-        return {"mesh": mesh, "output": str(out), "status": "failed", "error": "%s: %s" % (type(e).__name__, e),
-                "vertices": None, "symmetries": None, "score": None, "distortion": None,
-                "seconds": time.perf_counter() - start, "reused": False}
+        return failed_row(mesh, out, e, time.perf_counter() - start)
     return summary_of(mesh, out, time.perf_counter() - start, False)
 
 
@@ -148,23 +153,23 @@ def batch(paths: Union[str, os.PathLike, Iterable], out: Union[str, os.PathLike]
     dests = [str(out / name) for name in output_names(meshes)]
     own_cluster = None
     own_config = contextlib.ExitStack()
-    if client is None:
-        import dask
-        from distributed import Client, LocalCluster
-
-        if scheduler:
-            client = Client(scheduler)
-        else:
-            # Dask starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which makes glibc return
-            # memory at once and gisym 1.5x slower (benchmarks/python.md): left out, for as long as
-            # the cluster lives (its nannies restart killed workers with the config of the time).
-            environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
-            environ.pop("MALLOC_TRIM_THRESHOLD_", None)
-            own_config.enter_context(dask.config.set({"distributed.nanny.pre-spawn-environ": environ}))
-            own_cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                                       processes=True, dashboard_address=None)
-            client = Client(own_cluster)
     try:
+        if client is None:
+            import dask
+            from distributed import Client, LocalCluster
+
+            if scheduler:
+                client = Client(scheduler)
+            else:
+                # Dask starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which makes glibc return
+                # memory at once and gisym about 1.4x slower (benchmarks/python.md): left out, for as
+                # long as the cluster lives (its nannies restart killed workers with the config of the time).
+                environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+                environ.pop("MALLOC_TRIM_THRESHOLD_", None)
+                own_config.enter_context(dask.config.set({"distributed.nanny.pre-spawn-environ": environ}))
+                own_cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                                           processes=True, dashboard_address=None)
+                client = Client(own_cluster)
         from distributed import as_completed
 
         futures = client.map(detect_one, meshes, dests, options=options, pure=False)
@@ -176,14 +181,13 @@ def batch(paths: Union[str, os.PathLike, Iterable], out: Union[str, os.PathLike]
             try:
                 row = future.result()
             except Exception as e:  # the task itself failed (its worker killed too often, say)
-                row = {"mesh": meshes[k], "output": dests[k], "status": "failed", "error": "%s: %s" % (
-                    type(e).__name__, e), "vertices": None, "symmetries": None, "score": None, "distortion": None,
-                    "seconds": None, "reused": False}
+                row = failed_row(meshes[k], dests[k], e, None)
             rows[k] = row
             bar.update(row)
     finally:
         if own_cluster is not None:
-            client.close()
+            if client is not None:
+                client.close()
             own_cluster.close()
         own_config.close()
     shutil.rmtree(out / ".partial", ignore_errors=True)
