@@ -131,7 +131,7 @@ endif()
 if(GISYM_BUILD_TESTS)
   enable_testing()
   add_executable(gisym_unit_tests tests/unit_tests.cpp)
-  target_link_libraries(gisym_unit_tests PRIVATE gisym)
+  target_link_libraries(gisym_unit_tests PRIVATE gisym CGAL::CGAL)
   add_test(NAME unit_tests COMMAND gisym_unit_tests)
 endif()
 

@@ -100,7 +100,10 @@ def test_arrays_trimesh_and_path_give_the_same_maps(bent_body):
     from_arrays = gisym.detect((V, F.astype(np.int64)), max_symmetries=1)  # int64 faces converted
     from_trimesh = gisym.detect(trimesh.Trimesh(V, F, process=False), max_symmetries=1)
     fortran = gisym.detect((np.asfortranarray(V), np.asfortranarray(F)), max_symmetries=1)
-    for other in (from_arrays, from_trimesh, fortran):
+    wide_V, wide_F = np.zeros((2 * len(V), 5)), np.zeros((3 * len(F), 4), np.int32)
+    wide_V[::2, 1:4], wide_F[::3, :3] = V, F  # views of every other row, every third: taken as they are
+    strided = gisym.detect((wide_V[::2, 1:4], wide_F[::3, :3]), max_symmetries=1)
+    for other in (from_arrays, from_trimesh, fortran, strided):
         assert len(other.symmetries) == len(from_path.symmetries) == 1
         assert (other.symmetries[0].map == from_path.symmetries[0].map).all()
     assert from_arrays.report["mesh"]["path"] == "<arrays>"
@@ -314,6 +317,35 @@ def test_laplacian_and_spectrum_are_the_detectors(bent_body):
         gisym.spectrum(K, M, len(V))
     with pytest.raises(ValueError, match="kind"):
         gisym.laplacian(V, F, "fem")
+
+
+def test_eigenvectors_on_request(bent_body):
+    """eigenvectors=True: (n, len(eigenvalues)) in the input's order, solving K phi = lambda M phi
+    on the area-1 mesh (relative residuals under 1e-6; measured 1e-11) and M-orthonormal; on a
+    simplified mesh interpolated to every vertex, the first 10 still near-orthonormal (within 0.1;
+    measured 0.024, where rows in another order are off by about 1); NaN on a stray component's
+    vertices; None by default."""
+    V, F = gisym.read_mesh(bent_body)
+    K, M = gisym.laplacian(V, F, "cotan")
+    K1, M1 = gisym.laplacian(V / np.sqrt(M.diagonal().sum()), F, "cotan")
+    assert gisym.detect(bent_body, max_symmetries=1).eigenvectors is None
+    result = gisym.detect(bent_body, laplacian="cotan", max_symmetries=1, eigenvectors=True)
+    phi, lam = result.eigenvectors, result.eigenvalues
+    assert phi.shape == (len(V), len(lam)) and np.isfinite(phi).all()
+    residual = np.linalg.norm(K1 @ phi - (M1 @ phi) * lam, axis=0) / np.linalg.norm(K1 @ phi, axis=0)
+    assert lam[0] < 1e-9 and residual[1:].max() < 1e-6  # the constant one has K phi = 0
+    assert np.allclose(phi.T @ (M1 @ phi), np.eye(len(lam)), atol=1e-8)
+    coarse = gisym.detect(bent_body, laplacian="cotan", max_symmetries=1, solve_vertices=1000, eigenvectors=True)
+    assert coarse.report["mesh"]["solved_vertices"] < 1100
+    phi = coarse.eigenvectors[:, :10]
+    assert phi.shape[0] == len(V) and np.abs(phi.T @ (M1 @ phi) - np.eye(10)).max() < 0.1
+    stray = np.array([[10.0, 10, 10], [10.01, 10, 10], [10, 10.01, 10]])  # a tiny triangle far off
+    with_stray = gisym.detect((np.vstack([V, stray]), np.vstack([F, [len(V), len(V) + 1, len(V) + 2]])),
+                              laplacian="cotan", max_symmetries=1, eigenvectors=True)
+    assert np.isnan(with_stray.eigenvectors[len(V):]).all() and np.isfinite(with_stray.eigenvectors[:len(V)]).all()
+    assert np.array_equal(with_stray.eigenvectors[:len(V)], result.eigenvectors)
+    with pytest.raises(TypeError, match="eigenvectors"):
+        gisym.detect(bent_body, eigenvectors="yes")
 
 
 def test_evaluate_gives_gisym_evals_numbers(tmp_path, bent_body):

@@ -7,13 +7,62 @@
 #include <CGAL/Surface_mesh.h>
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
+#include <cstdint>
 #include <vector>
+
+#include "gisym/parallel.h"
 
 namespace gisym {
 
 using CgalKernel = CGAL::Simple_cartesian<double>;
 using SurfaceMesh = CGAL::Surface_mesh<CgalKernel::Point_3>;
+
+// Whether the triangles F of n vertices already form a consistently oriented surface without
+// non-manifold edges or pinched vertices: then orient_polygon_soup() would change nothing, and it
+// is skipped (its own check takes seconds at a million triangles; this one sorts the edges).
+inline bool is_oriented_manifold(const Eigen::MatrixXi& F, Eigen::Index n) {
+  const Eigen::Index m = F.rows();
+  const auto key = [n](int a, int b) { return static_cast<std::uint64_t>(a) * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(b); };
+  std::vector<std::uint64_t> directed;  // each directed edge at most once: manifold and oriented edges
+  directed.reserve(static_cast<size_t>(3 * m));
+  for (Eigen::Index f = 0; f < m; ++f) {
+    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    if (a == b || b == c || c == a) return false;
+    directed.insert(directed.end(), {key(a, b), key(b, c), key(c, a)});
+  }
+  std::sort(directed.begin(), directed.end());
+  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) return false;
+  stop_point();
+  // Each vertex's link (the edges opposite it, b -> c for its face (v, b, c)) one path or cycle.
+  std::vector<Eigen::Index> first(static_cast<size_t>(n) + 1, 0);
+  for (Eigen::Index f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k) ++first[static_cast<size_t>(F(f, k)) + 1];
+  for (size_t v = 0; v < static_cast<size_t>(n); ++v) first[v + 1] += first[v];
+  std::vector<std::array<int, 2>> link(static_cast<size_t>(3 * m));
+  std::vector<Eigen::Index> next_slot(first.begin(), first.end() - 1);
+  for (Eigen::Index f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k)
+      link[static_cast<size_t>(next_slot[static_cast<size_t>(F(f, k))]++)] = {F(f, (k + 1) % 3), F(f, (k + 2) % 3)};
+  for (size_t v = 0; v < static_cast<size_t>(n); ++v) {
+    const auto begin = link.begin() + first[v], end = link.begin() + first[v + 1];
+    if (begin == end) continue;
+    // Walk forward from a link edge, then backward: a single path or cycle visits every edge.
+    const auto after = [&](int c) { return std::find_if(begin, end, [c](const std::array<int, 2>& e) { return e[0] == c; }); };
+    const auto before = [&](int b) { return std::find_if(begin, end, [b](const std::array<int, 2>& e) { return e[1] == b; }); };
+    long visited = 1;
+    bool cycle = false;
+    for (auto e = after((*begin)[1]); e != end; e = after((*e)[1])) {
+      if (e == begin) { cycle = true; break; }
+      ++visited;
+    }
+    if (!cycle)
+      for (auto e = before((*begin)[0]); e != end; e = before((*e)[0])) ++visited;
+    if (visited != end - begin) return false;
+  }
+  return true;
+}
 
 // V (#V x 3), F (#F x 3) as `mesh`, its triangles oriented consistently and its singular
 // (pinched) vertices duplicated, the copies appended after the others, so that a halfedge mesh
@@ -26,7 +75,8 @@ inline bool to_surface_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, 
   std::vector<std::array<size_t, 3>> triangles;
   triangles.reserve(static_cast<size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f) triangles.push_back({size_t(F(f, 0)), size_t(F(f, 1)), size_t(F(f, 2))});
-  const bool oriented = CGAL::Polygon_mesh_processing::orient_polygon_soup(points, triangles);
+  const bool oriented =
+      is_oriented_manifold(F, V.rows()) || CGAL::Polygon_mesh_processing::orient_polygon_soup(points, triangles);
   mesh = SurfaceMesh();
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, triangles, mesh);
   return oriented && points.size() == static_cast<size_t>(V.rows());

@@ -68,6 +68,7 @@ void export_matrices(const std::string& dir, const Eigen::SparseMatrix<double>& 
 }  // namespace
 
 DetectReport Detector::run(const std::string& path) const {
+  const StopScope stop_of_read(stop_);
   std::vector<std::pair<std::string, double>> read_timing;
   StageTimer timer(read_timing);
   Eigen::MatrixXd V;
@@ -80,7 +81,7 @@ DetectReport Detector::run(const std::string& path) const {
   return report;
 }
 
-DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in, const Eigen::MatrixXi& F_in,
+DetectReport Detector::run(const std::string& path, const VertexView& V_in, const FaceView& F_in,
                            const ReadInfo& read) const {
   const DetectOptions& o = options_;
   const StopScope stop_of_run(stop_);
@@ -227,6 +228,10 @@ DetectReport Detector::run(const std::string& path, const Eigen::MatrixXd& V_in,
   }
   if (report.signature.empty())
     throw computation_error("signature", "no non-repeated eigenvalue among the first " + std::to_string(count));
+  if (keep_eigenvectors_) {  // at every input vertex, in the input's order
+    report.eigenvectors.setConstant(V_in.rows(), evecs.cols(), std::numeric_limits<double>::quiet_NaN());
+    report.eigenvectors(to_input, Eigen::all) = simplified ? Eigen::MatrixXd(transfer.interpolation * evecs) : evecs;
+  }
   timer.done("eigensolve");
 
   // 4. Restricted GPS.

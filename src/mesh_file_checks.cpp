@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "gisym/error.h"
+#include "gisym/parallel.h"
 
 namespace gisym {
 namespace {
@@ -61,6 +62,7 @@ class Lines {
   // The next line with a token, or false at the end of the file.
   bool next(std::vector<std::string_view>& tokens) {
     while (std::getline(in_, line_)) {
+      stop_point();
       ++number_;
       if (comments_) line_.erase(std::min(line_.find('#'), line_.size()));
       tokens = split(line_);
@@ -117,6 +119,7 @@ void check_binary_off(const std::string& path, std::ifstream& in, std::uintmax_t
   in.seekg(12ll * nv, std::ios::cur);
   left -= 12ull * nv;
   for (std::uint32_t f = 0; f < nf; ++f) {
+    stop_point();
     if (left < 4) throw input_error(path, "truncated binary OFF: " + std::to_string(f) + " of " + std::to_string(nf) + " faces");
     const std::uint32_t corners = word();
     if (corners > left / 4)
@@ -438,7 +441,7 @@ void check_binary_ply_body(const std::string& path, std::ifstream& in, const Ply
                                   " elements, more than the file can hold");
     if (&e == vertices) scanned.points.resize(static_cast<size_t>(e.count));
     unsigned char b[8];
-    for (long long k = 0; k < e.count; ++k)
+    for (long long k = 0; k < e.count; ++k, stop_point())
       for (const PlyProperty& p : e.properties) {
         if (p.count.size == 0) {
           consume(static_cast<std::uintmax_t>(p.value.size), e, k);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gisym/nearest_neighbors.h"
+#include "gisym/parallel.h"
 
 namespace gisym {
 namespace {
@@ -64,6 +65,7 @@ MeshTransfer mesh_transfer(const Eigen::MatrixXd& V, const Eigen::MatrixXd& Vc, 
   std::vector<Eigen::Triplet<double>> weights;
   weights.reserve(static_cast<size_t>(3 * n));
   for (Eigen::Index v = 0; v < n; ++v) {
+    if (v % 4096 == 0) stop_point();
     const Eigen::Vector3d p = V.row(v).transpose();
     const int c = nearest[v];
     double best = std::numeric_limits<double>::infinity();

@@ -27,18 +27,24 @@ NearestNeighbors::~NearestNeighbors() = default;
 
 namespace {
 
-// FLANN's k nearest points of every query: idx and dist (squared), k per query, nearest first.
+// FLANN's k nearest points of every query: idx and dist (squared), k per query, nearest first;
+// in blocks of queries, with a stop_point() between them (each query's search is its own).
 void search(flann::Index<flann::L2<double>>& index, const RowMatrix& queries, size_t k, double epsilon,
             std::vector<size_t>& idx, std::vector<double>& dist) {
   const size_t m = static_cast<size_t>(queries.rows());
   idx.resize(m * k);
   dist.resize(m * k);
   if (m == 0) return;
-  flann::Matrix<double> q(const_cast<double*>(queries.data()), m, static_cast<size_t>(queries.cols()));
-  flann::Matrix<size_t> idx_m(idx.data(), m, k);
-  flann::Matrix<double> dist_m(dist.data(), m, k);
-  flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, static_cast<float>(epsilon), true);
-  index.knnSearch(q, idx_m, dist_m, k, params);
+  const size_t cols = static_cast<size_t>(queries.cols()), block = size_t{1} << 12;
+  const flann::SearchParams params(flann::FLANN_CHECKS_UNLIMITED, static_cast<float>(epsilon), true);
+  for (size_t first = 0; first < m; first += block) {
+    stop_point();
+    const size_t rows = std::min(block, m - first);
+    flann::Matrix<double> q(const_cast<double*>(queries.data()) + first * cols, rows, cols);
+    flann::Matrix<size_t> idx_m(idx.data() + first * k, rows, k);
+    flann::Matrix<double> dist_m(dist.data() + first * k, rows, k);
+    index.knnSearch(q, idx_m, dist_m, k, params);
+  }
 }
 
 }  // namespace

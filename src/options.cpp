@@ -229,6 +229,16 @@ const OptionSpec* find_detect_option(const std::string& name) {
   return nullptr;
 }
 
+void set_detect_option(DetectOptions& options, const std::string& name, const std::string& text) {
+  const OptionSpec* spec = find_detect_option(name);
+  if (!spec) throw std::invalid_argument("unknown option --" + name + " (see gisym --help)");
+  try {
+    spec->set(options, text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--" + name + ": " + e.what());
+  }
+}
+
 void check_option_bounds(const DetectOptions& options) {
   if (options.solve_vertices > 0 && options.solve_vertices < least_vertices(options))
     throw std::invalid_argument("--solve-vertices: expected 0 or at least " + std::to_string(least_vertices(options)) +

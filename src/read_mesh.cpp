@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gisym/error.h"
+#include "gisym/parallel.h"
 #include "mesh_file_checks.h"
 
 namespace gisym {
@@ -21,18 +22,20 @@ using namespace OpenMesh;
 // OpenMesh's readers feed an importer. This one records the file's vertices and faces exactly as
 // they come (a face soup), so that vertex order is the file's and faces OpenMesh's own mesh would
 // reject as non-manifold are kept: the Laplacians need only triangles. Corner indices are checked
-// once the vertices are final (read_mesh()).
+// once the vertices are final (read_mesh()). Each element asks for a stop (stop_point()).
 class SoupImporter : public IO::BaseImporter {
  public:
   ScannedMesh soup;
 
   VertexHandle add_vertex(const Vec3f& p) override { return add_vertex(Vec3d(p)); }
   VertexHandle add_vertex(const Vec3d& p) override {
+    stop_point();
     soup.points.push_back({p[0], p[1], p[2]});
     return VertexHandle(static_cast<int>(soup.points.size()) - 1);
   }
   VertexHandle add_vertex() override { return add_vertex(Vec3d(0, 0, 0)); }
   FaceHandle add_face(const VHandles& idx) override {
+    stop_point();
     std::vector<int> face;
     for (const auto& v : idx) face.push_back(v.idx());
     soup.faces.push_back(std::move(face));

@@ -11,10 +11,24 @@
 #include "gisym/parallel.h"
 
 namespace gisym {
+namespace {
+
+namespace SMS = CGAL::Surface_mesh_simplification;
+
+// The edge-length cost, asking for a stop (stop_point()) at every edge it prices: the collapse
+// prices all of them before the first collapse.
+struct StoppableEdgeLengthCost {
+  template <typename Profile, typename Placement>
+  auto operator()(const Profile& profile, const Placement& placement) const {
+    stop_point();
+    return SMS::Edge_length_cost<SurfaceMesh>()(profile, placement);
+  }
+};
+
+}  // namespace
 
 bool simplify_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int target, Eigen::MatrixXd& Vc,
                    Eigen::MatrixXi& Fc) {
-  namespace SMS = CGAL::Surface_mesh_simplification;
   Vc.resize(0, 3);
   Fc.resize(0, 3);
   if (V.rows() <= target) return false;
@@ -23,6 +37,7 @@ bool simplify_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int targe
     // A surface that only orients with duplicated (cut) vertices would be simplified as another
     // surface: it is solved as it is.
     if (!to_surface_mesh(V, F, mesh)) return false;
+    stop_point();
     // About 3 edges a vertex on a closed surface (Euler).
     const SMS::Count_stop_predicate<SurfaceMesh> count(3 * static_cast<SurfaceMesh::size_type>(target));
     const auto stop = [&](const auto&... step) {
@@ -30,7 +45,7 @@ bool simplify_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int targe
       return count(step...);
     };
     SMS::edge_collapse(mesh, stop,
-                       CGAL::parameters::get_cost(SMS::Edge_length_cost<SurfaceMesh>()).get_placement(SMS::Midpoint_placement<SurfaceMesh>()));
+                       CGAL::parameters::get_cost(StoppableEdgeLengthCost()).get_placement(SMS::Midpoint_placement<SurfaceMesh>()));
   } catch (const CGAL::Failure_exception& e) {
     throw computation_error("simplify", e.what());
   }

@@ -24,7 +24,7 @@ int find_root(std::vector<int>& parent, int x) {
 }
 
 // Vertices whose coordinates equal an earlier vertex's exactly.
-int count_duplicates(const Eigen::MatrixXd& V) {
+int count_duplicates(const VertexView& V) {
   std::vector<Eigen::Index> order(static_cast<size_t>(V.rows()));
   std::iota(order.begin(), order.end(), 0);
   auto less = [&](Eigen::Index a, Eigen::Index b) {  // lexicographic; coordinates are finite here
@@ -40,12 +40,13 @@ int count_duplicates(const Eigen::MatrixXd& V) {
 
 }  // namespace
 
-Eigen::MatrixXd exactly_rescaled(const Eigen::MatrixXd& V, int* exponent) {
+Eigen::MatrixXd exactly_rescaled(const VertexView& V, int* exponent) {
   const double largest = V.size() > 0 ? V.cwiseAbs().maxCoeff() : 0.0;
   int e = 0;
   if (largest > 0 && std::isfinite(largest)) std::frexp(largest, &e);  // largest = m 2^e, m in [0.5, 1)
   if (exponent) *exponent = e;
-  return e == 0 ? V : Eigen::MatrixXd(V.unaryExpr([e](double x) { return std::ldexp(x, -e); }));
+  if (e == 0) return V;
+  return V.unaryExpr([e](double x) { return std::ldexp(x, -e); });
 }
 
 double surface_area(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
@@ -76,7 +77,7 @@ int connected_components(int num_vertices, const Eigen::MatrixXi& F, Eigen::Vect
   return count;
 }
 
-void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::MatrixXi& F, MeshInfo& info,
+void validate_mesh(const std::string& file, const VertexView& V, Eigen::MatrixXi& F, MeshInfo& info,
                    Eigen::VectorXi* component_labels) {
   info = MeshInfo();
   info.vertices = static_cast<int>(V.rows());

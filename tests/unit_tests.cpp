@@ -30,6 +30,7 @@
 #include "gisym/sign_sequence.h"
 #include "gisym/simplify_mesh.h"
 #include "gisym/validate_mesh.h"
+#include "../src/cgal_surface_mesh.h"
 
 namespace {
 
@@ -431,6 +432,56 @@ void test_fixed_region() {
             " (0), mirror on a half " + std::to_string(half) + " (0.3-0.5)");
 }
 
+// is_oriented_manifold() against CGAL's orient_polygon_soup(), whose work it skips when true: it
+// must hold exactly for the soups that CGAL leaves as they are (no face flipped, no vertex
+// duplicated), and fail for a flipped face, a pinched vertex, a non-manifold edge, a degenerate face.
+void test_oriented_manifold_check() {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  icosphere(3, V, F);
+  const auto cgal_leaves_it = [](const Eigen::MatrixXd& X, const Eigen::MatrixXi& T) {
+    std::vector<gisym::CgalKernel::Point_3> points;
+    for (Eigen::Index k = 0; k < X.rows(); ++k) points.emplace_back(X(k, 0), X(k, 1), X(k, 2));
+    std::vector<std::array<size_t, 3>> triangles, before;
+    for (Eigen::Index f = 0; f < T.rows(); ++f) triangles.push_back({size_t(T(f, 0)), size_t(T(f, 1)), size_t(T(f, 2))});
+    before = triangles;
+    const bool oriented = CGAL::Polygon_mesh_processing::orient_polygon_soup(points, triangles);
+    return oriented && triangles == before && points.size() == static_cast<size_t>(X.rows());
+  };
+  Eigen::MatrixXi shuffled = F;  // faces reordered, corners rotated: the same oriented surface
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Index g = (f * 37) % F.rows();
+    for (int k = 0; k < 3; ++k) shuffled(f, k) = F(g, (k + f) % 3);
+  }
+  const Eigen::MatrixXi open = F.topRows(F.rows() - 7);  // a sphere with a hole: boundary vertices
+  Eigen::MatrixXi flipped = F;
+  std::swap(flipped(5, 1), flipped(5, 2));
+  // Two spheres apart, and the same two sharing one vertex (pinched there).
+  const Eigen::Index n = V.rows();
+  Eigen::MatrixXd V2(2 * n, 3);
+  V2 << V, V.rowwise() + Eigen::RowVector3d(3, 0, 0);
+  Eigen::MatrixXi F2(2 * F.rows(), 3);
+  F2 << F, F.array() + static_cast<int>(n);
+  Eigen::MatrixXi pinched = F2;
+  for (Eigen::Index f = F.rows(); f < F2.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (pinched(f, k) == n) pinched(f, k) = 0;
+  Eigen::MatrixXi fin(F.rows() + 1, 3);  // a third triangle on the edge of face 0
+  fin << F, F(0, 1), F(0, 0), static_cast<int>(n) - 1;
+  Eigen::MatrixXi degenerate = F;
+  degenerate(3, 2) = degenerate(3, 0);
+  const std::vector<std::tuple<std::string, const Eigen::MatrixXd*, Eigen::MatrixXi, bool>> cases = {
+      {"a sphere", &V, F, true},           {"its faces reordered and rotated", &V, shuffled, true},
+      {"a sphere with a hole", &V, open, true}, {"two spheres", &V2, F2, true},
+      {"a flipped face", &V, flipped, false},  {"two spheres sharing a vertex", &V2, pinched, false},
+      {"a non-manifold edge", &V, fin, false}, {"a degenerate face", &V, degenerate, false}};
+  for (const auto& [what, X, T, expected] : cases) {
+    const bool fast = gisym::is_oriented_manifold(T, X->rows());
+    check(fast == expected && (fast == cgal_leaves_it(*X, T) || what == "a degenerate face"),
+          "oriented manifold check: " + what + (expected ? " passes" : " fails") + ", as CGAL's orienting agrees");
+  }
+}
+
 // EdgeGraph's distances from several sources at once, on the icosphere: from two vertices with
 // start distances 0 and 0.3, the smaller of the two single-source fields with 0.3 added to the
 // second's (Dijkstra's min-plus, which the heat geodesics use to reach parts a cut separates).
@@ -558,6 +609,7 @@ int main() {
   test_map_projection();
   test_orientation_features();
   test_simplify_and_transfer();
+  test_oriented_manifold_check();
   test_fixed_region();
   test_edge_paths();
   std::printf("%d passed, %d failed\n", checks - failures, failures);

@@ -119,6 +119,10 @@ struct DetectReport {
   double stray_area_share = 0;      // the share of the area all components but the largest hold
   int threads = 1;                  // the threads the parallel stages could use (DetectOptions::threads resolved)
   Eigen::VectorXd eigenvalues;      // of the area-1 mesh, ascending, the constant one first
+  // With Detector::set_keep_eigenvectors: #V of the input x eigenvalues, their eigenvectors
+  // (M-orthonormal on the area-1 mesh solved on), interpolated from a simplification, NaN on
+  // vertices outside the processed component; else empty.
+  Eigen::MatrixXd eigenvectors;
   MemoryEstimate memory;
   SpectrumInfo spectrum;
   int null_eigenvalues = 1;         // leading eigenvalues that are zero: 1 unless the Laplacian is disconnected
@@ -144,18 +148,22 @@ class Detector {
   // A flag that stops a run early once set (from another thread): run() then throws gisym::Error
   // (ErrorKind::Interrupted), within about a second (StopScope in gisym/parallel.h).
   void set_stop_flag(const std::atomic<bool>* stop) { stop_ = stop; }
+  // Keep the eigenvectors in the report (DetectReport::eigenvectors; off: they are #V x 30 and
+  // more doubles).
+  void set_keep_eigenvectors(bool keep) { keep_eigenvectors_ = keep; }
 
   // Runs every stage on the mesh file `path`. Throws gisym::Error.
   DetectReport run(const std::string& path) const;
 
-  // Runs every stage after reading: V, F as read from `path` (used in messages only).
-  DetectReport run(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                   const ReadInfo& read = {}) const;
+  // Runs every stage after reading: V, F as read from `path` (used in messages only), in any
+  // memory layout (no copy is made of them but the library's own, scaled, one).
+  DetectReport run(const std::string& path, const VertexView& V, const FaceView& F, const ReadInfo& read = {}) const;
 
  private:
   DetectOptions options_;
   std::function<void(const std::string&)> progress_;
   const std::atomic<bool>* stop_ = nullptr;
+  bool keep_eigenvectors_ = false;
 };
 
 }  // namespace gisym

@@ -23,6 +23,10 @@ const std::vector<OptionSpec>& detect_option_specs();
 // The row of the option `name` (without the leading "--"), or nullptr.
 const OptionSpec* find_detect_option(const std::string& name);
 
+// Sets the option `name` (without "--") from `text` ("" for a flag): the CLI's and the Python
+// module's one way in. Throws std::invalid_argument, its message starting with the option's --name.
+void set_detect_option(DetectOptions& options, const std::string& name, const std::string& text);
+
 // The bounds between options (--solve-vertices against --dims), checked once all are set:
 // throws std::invalid_argument, its message starting with the option's --name.
 void check_option_bounds(const DetectOptions& options);

@@ -6,6 +6,11 @@
 
 namespace gisym {
 
+// V (#V x 3) or F (#F x 3), read-only, in any memory layout (a NumPy array's, row-major, say):
+// such an argument is taken without a copy, and an Eigen matrix binds to it as it is.
+using VertexView = Eigen::Ref<const Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
+using FaceView = Eigen::Ref<const Eigen::MatrixXi, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>>;
+
 // Facts about a mesh, for the report.
 struct MeshInfo {
   int vertices = 0;                // #V of the input
@@ -27,7 +32,7 @@ int connected_components(int num_vertices, const Eigen::MatrixXi& F, Eigen::Vect
 // Drops degenerate faces from F (zero area relative to the mesh scale, or a repeated corner).
 // Throws gisym::Error (Input) naming `file` and the problem. Fills `info`, and `labels` (optional)
 // with the connected_components() labels of the kept faces.
-void validate_mesh(const std::string& file, const Eigen::MatrixXd& V, Eigen::MatrixXi& F, MeshInfo& info,
+void validate_mesh(const std::string& file, const VertexView& V, Eigen::MatrixXi& F, MeshInfo& info,
                    Eigen::VectorXi* labels = nullptr);
 
 // Keeps the component `label` of `labels`: Vc, Fc are the sub-mesh and `to_input[k]` is the
@@ -43,7 +48,7 @@ int largest_component(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const 
 // V times the power of two 2^-e that brings its largest coordinate magnitude into [0.5, 1)
 // (e = 0 when V is empty, zero or not finite), and e in `exponent`: exact (the mesh's shape to the
 // last bit), and areas computed on it neither overflow nor underflow, at any scale.
-Eigen::MatrixXd exactly_rescaled(const Eigen::MatrixXd& V, int* exponent = nullptr);
+Eigen::MatrixXd exactly_rescaled(const VertexView& V, int* exponent = nullptr);
 
 // Total area of the triangles F on V.
 double surface_area(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);

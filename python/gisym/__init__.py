@@ -85,7 +85,8 @@ MeshLike = Union[str, os.PathLike, tuple, list, Any]
 
 
 def _mesh_arrays(V: Any, F: Any) -> tuple[np.ndarray, np.ndarray]:
-    """V (n, 3) float64 and F (m, k >= 3) int32, checked: TypeError / ValueError on bad arrays."""
+    """V (n, 3) float64 and F (m, k >= 3) int32, checked: TypeError / ValueError on bad arrays.
+    Arrays of those dtypes are passed on as they are, in any memory layout (no copy)."""
     V = np.asarray(V)
     F = np.asarray(F)
     if V.dtype.kind not in "iuf":
@@ -106,7 +107,7 @@ def _mesh_arrays(V: Any, F: Any) -> tuple[np.ndarray, np.ndarray]:
     bad = (F < 0) | (F >= V.shape[0])
     if bad.any():
         raise ValueError("faces: %d indices out of range [0, %d)" % (int(bad.sum()), V.shape[0]))
-    return V, np.ascontiguousarray(F, dtype=np.int32)
+    return V, np.asarray(F, dtype=np.int32)
 
 
 def _as_mesh(mesh: MeshLike) -> tuple[str, np.ndarray | None, np.ndarray | None]:
@@ -183,12 +184,19 @@ class Symmetry:
 
 class Result:
     """What gisym.detect found: `symmetries` (best first), `report` (the dict of report.json),
-    `eigenvalues` (of the area-1 mesh solved on, ascending), and save(dir)."""
+    `eigenvalues` (of the area-1 mesh solved on, ascending), `eigenvectors` (with
+    detect(..., eigenvectors=True), else None), and save(dir).
 
-    def __init__(self, run: Any):
+    `eigenvectors` is (n, len(eigenvalues)), row i at input vertex i: the Laplacian's
+    eigenfunctions (M-orthonormal on the area-1 mesh solved on), interpolated from the
+    simplification on a mesh of more than solve_vertices vertices, NaN on the vertices of the
+    components left out."""
+
+    def __init__(self, run: Any, eigenvectors: bool = False):
         self._run = run
         self.report: dict = json.loads(run.report_json)
         self.eigenvalues: np.ndarray = np.asarray(run.eigenvalues)
+        self.eigenvectors: np.ndarray | None = run.eigenvectors if eigenvectors else None
         self.symmetries: list[Symmetry] = [Symmetry(entry, np.asarray(m))
                                            for entry, m in zip(self.report["symmetries"], run.maps)]
         self.note: str = run.stray_note  # the components left out as stray, as the CLI notes them ("" if none)
@@ -205,19 +213,22 @@ class Result:
             "y" if len(self.symmetries) == 1 else "ies")
 
 
-def detect(mesh: MeshLike, **options: Any) -> Result:
+def detect(mesh: MeshLike, *, eigenvectors: bool = False, **options: Any) -> Result:
     """The global intrinsic symmetries of `mesh`: a path (OFF, PLY, OBJ, STL), a trimesh.Trimesh,
     or a pair (V, F) of arrays (V: (n, 3) numbers; F: (m, 3) vertex indices, or (m, k) polygons,
     fan-triangulated). Returns a Result; raises InputError (invalid mesh: the CLI's exit 3),
     ComputationError (exit 4), TypeError / ValueError (bad arrays or options), KeyboardInterrupt
     (Ctrl-C stops the run within about a second). Maps are the CLI's, byte for byte.
+    eigenvectors=True keeps the eigenvectors in Result.eigenvectors.
 
     Every option of `gisym detect` is a keyword of the same name, dashes as underscores, with the
     same default (gisym.detect_options()); flags take True / False:
     """
     name, V, F = _as_mesh(mesh)
     pairs = _option_pairs(options)
-    return Result(_stoppable(_core.detect, name, V, F, pairs))
+    if not isinstance(eigenvectors, (bool, np.bool_)):
+        raise TypeError("eigenvectors: expected True or False, got %r" % (eigenvectors,))
+    return Result(_stoppable(_core.detect, name, V, F, pairs, bool(eigenvectors)), bool(eigenvectors))
 
 
 def _options_doc() -> str:

@@ -147,9 +147,9 @@ int detect(const std::vector<std::string>& args) {
         value = args[++k];
       }
       try {
-        spec->set(options, value);
+        gisym::set_detect_option(options, name, value);
       } catch (const std::invalid_argument& e) {
-        throw UsageError{"--" + name + ": " + e.what()};
+        throw UsageError{e.what()};
       }
       continue;
     }

@@ -36,6 +36,9 @@ namespace {
 
 using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using RowMatrixXi = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+// NumPy arrays of any strides, seen without a copy (float64 and int32: gisym.detect converts others).
+using VertexArray = nb::DRef<const Eigen::MatrixXd>;
+using FaceArray = nb::DRef<const Eigen::MatrixXi>;
 
 PyObject* error_type = nullptr;        // gisym.Error
 PyObject* input_error_type = nullptr;  // gisym.InputError: what the CLI exits 3 for
@@ -57,23 +60,14 @@ struct DetectRun {
 // Options as (name, text) pairs, each set by its row of the CLI's option table.
 gisym::DetectOptions parse_options(const std::vector<std::pair<std::string, std::string>>& given) {
   gisym::DetectOptions options;
-  for (const auto& [name, text] : given) {
-    const gisym::OptionSpec* spec = gisym::find_detect_option(name);
-    if (!spec) throw std::invalid_argument("unknown option " + name);
-    try {
-      spec->set(options, text);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(name + ": " + e.what());
-    }
-  }
+  for (const auto& [name, text] : given) gisym::set_detect_option(options, name, text);
   gisym::check_option_bounds(options);
   return options;
 }
 
 // F (#F x k, k >= 3) fan-triangulated as read_mesh() does polygons: (f0, f_j, f_j+1).
-Eigen::MatrixXi fan_triangles(const RowMatrixXi& faces, gisym::ReadInfo& read) {
+Eigen::MatrixXi fan_triangles(const FaceArray& faces, gisym::ReadInfo& read) {
   const Eigen::Index k = faces.cols();
-  if (k == 3) return faces;
   Eigen::MatrixXi F(faces.rows() * (k - 2), 3);
   for (Eigen::Index f = 0; f < faces.rows(); ++f)
     for (Eigen::Index j = 1; j + 1 < k; ++j) F.row(f * (k - 2) + j - 1) << faces(f, 0), faces(f, j), faces(f, j + 1);
@@ -81,18 +75,19 @@ Eigen::MatrixXi fan_triangles(const RowMatrixXi& faces, gisym::ReadInfo& read) {
   return F;
 }
 
-DetectRun* detect(const std::string& name, const std::optional<Eigen::MatrixXd>& V,
-                  const std::optional<RowMatrixXi>& faces,
-                  const std::vector<std::pair<std::string, std::string>>& given, StopFlag& flag) {
+DetectRun* detect(const std::string& name, const std::optional<VertexArray>& V, const std::optional<FaceArray>& faces,
+                  const std::vector<std::pair<std::string, std::string>>& given, bool eigenvectors, StopFlag& flag) {
   auto run = std::make_unique<DetectRun>();
   run->options = parse_options(given);
   {
     nb::gil_scoped_release released;
     gisym::Detector detector(run->options);
     detector.set_stop_flag(&flag.stop);
+    detector.set_keep_eigenvectors(eigenvectors);
     if (V) {
       gisym::ReadInfo read;
-      const Eigen::MatrixXi F = fan_triangles(*faces, read);
+      const Eigen::MatrixXi polygons_as_triangles = faces->cols() > 3 ? fan_triangles(*faces, read) : Eigen::MatrixXi();
+      const gisym::FaceView F = faces->cols() > 3 ? gisym::FaceView(polygons_as_triangles) : gisym::FaceView(*faces);
       run->report = detector.run(name, *V, F, read);
       if (run->options.colored) run->V = *V, run->F = F;
     } else {
@@ -196,6 +191,8 @@ NB_MODULE(_core, m) {
         return maps;
       })
       .def_prop_ro("eigenvalues", [](const DetectRun& r) { return r.report.eigenvalues; })
+      .def_prop_ro("eigenvectors", [](const DetectRun& r) -> const Eigen::MatrixXd& { return r.report.eigenvectors; },
+                   nb::rv_policy::reference_internal)
       .def_prop_ro("stray_note", [](const DetectRun& r) {
         return r.report.stray_components > 0 ? gisym::largest_component_note(r.report, r.options) : std::string();
       })
@@ -206,7 +203,8 @@ NB_MODULE(_core, m) {
       }, nb::arg("dir"));
 
   m.def("detect", &detect, nb::arg("name"), nb::arg("V").none(), nb::arg("F").none(), nb::arg("options"),
-        nb::arg("stop"), "Detect on the file `name` (V, F None) or on V, F (name in messages).");
+        nb::arg("eigenvectors"), nb::arg("stop"),
+        "Detect on the file `name` (V, F None) or on V, F (name in messages); eigenvectors: keep them.");
   m.def("read_mesh", &read_mesh, nb::arg("path"), "(V, F, polygon faces, rejected faces) as gisym reads the file.");
   m.def("laplacian", &laplacian, nb::arg("name"), nb::arg("V"), nb::arg("F"), nb::arg("kind"), "(K, A) of the mesh.");
   m.def("spectrum", &spectrum, nb::arg("K"), nb::arg("A"), nb::arg("count"), nb::arg("shift"),
