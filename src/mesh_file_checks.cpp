@@ -449,7 +449,7 @@ void check_binary_ply_body(const std::string& path, std::ifstream& in, const Ply
             in.read(reinterpret_cast<char*>(b), p.value.size);
             keep_coordinate(path, header, e, p, k, ply_binary_value(b, p.value, big_endian), scanned);
           } else {
-            in.seekg(p.value.size, std::ios::cur);
+            in.ignore(p.value.size);  // through the stream's buffer (a seek per value refills it: many times slower)
           }
           continue;
         }
@@ -460,7 +460,7 @@ void check_binary_ply_body(const std::string& path, std::ifstream& in, const Ply
           throw input_error(path, shown(e.name) + " " + std::to_string(k) + ": list '" + shown(p.name) + "' claims " +
                                       std::to_string(n) + " values, more than the file holds");
         consume(static_cast<std::uintmax_t>(n) * static_cast<std::uintmax_t>(p.value.size), e, k);
-        in.seekg(n * p.value.size, std::ios::cur);
+        in.ignore(static_cast<std::streamsize>(n) * p.value.size);
       }
   }
   if (!in) throw input_error(path, "unreadable PLY data");
