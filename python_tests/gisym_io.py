@@ -224,8 +224,7 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
         assert len(m) == n_vertices, "%s: %d map lines for %d vertices" % (p.name, len(m), n_vertices)
         assert m.min() >= 0 and m.max() < n_vertices, "%s: index out of range" % p.name
     measured = [rep["candidates"][s["candidate"]]["distortion"] for s in syms]
-    if syms and all(s["refined"] for s in syms):  # refined maps: reflections before rotations, each the highest
-        # retention (less the fixed-share penalty) first
+    if syms and all(s["refined"] for s in syms):  # refined maps: the highest retention (less the fixed-share penalty) first
         if rep["options"]["distortion-sources"] > 0:  # ... each within max-distortion
             assert 0 <= max(measured) <= rep["options"]["max-distortion"] + 1e-12, \
                 "kept symmetry above max-distortion: %s" % measured
@@ -234,11 +233,10 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
         # ... by the fixed region, measured when there are several, else by the fixed share
         measured_region = [c["fixed_region"] >= 0 for c in ranked]
         assert all(measured_region) == (len(ranked) > 1) and len(set(measured_region)) == 1, measured_region
-        ranking = [(s["orientation"] != "rotation",
-                    c["retention"] - penalty * (c["fixed_region"] if c["fixed_region"] >= 0 else c["fixed_share"]))
-                   for s, c in zip(syms, ranked)]
+        ranking = [c["retention"] - penalty * (c["fixed_region"] if c["fixed_region"] >= 0 else c["fixed_share"])
+                   for c in ranked]
         assert ranking == sorted(ranking, reverse=True), \
-            "symmetries not ranked as reflections first, then by retention - fixed-share-penalty * fixed region: %s" % ranking
+            "symmetries not ranked by retention - fixed-share-penalty * fixed region: %s" % ranking
         gap = rep["options"]["max-retention-gap"]
         best = max(s["retention"] for s in syms)
         assert all(s["retention"] >= best - gap - 1e-12 for s in syms), \

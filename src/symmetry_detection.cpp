@@ -441,14 +441,6 @@ struct Gates {
     if (!refining) return -c.score;
     return c.retention - options.fixed_share_penalty * (c.fixed_region >= 0 ? c.fixed_region : c.fixed);
   }
-  // Whether a is reported before b: reflections (and maps whose orientation was not compared)
-  // before rotations, as the left-right map is a reflection and a rotation fixes no band that
-  // the penalty could count; then by report_key.
-  bool reported_before(const Candidate& a, const Candidate& b) const {
-    const bool a_rotation = a.orientation > 0, b_rotation = b.orientation > 0;
-    if (a_rotation != b_rotation) return b_rotation;
-    return report_key(a) > report_key(b);
-  }
 };
 
 // The first `count` candidates of `list` (ranked) whose maps differ from every earlier one's
@@ -620,10 +612,8 @@ std::vector<GateMargins> gate_margins(const DetectionResult& result, const Query
     if (gates.measured) m.emplace_back("max-distortion", relative_margin(options.max_distortion - c.distortion, options.max_distortion));
     else m.emplace_back("max-coordinate-score", relative_margin(options.max_coordinate_score - c.coordinate_score,
                                                                 options.max_coordinate_score));
-    // (Not for a reflection before a rotation: their kinds decide that order, not the key.)
     const int next = r + 1 < result.symmetries.size() ? result.symmetries[r + 1] : runner_up;
-    if (next >= 0 && (c.orientation > 0) == (result.candidates[static_cast<size_t>(next)].orientation > 0))
-      m.emplace_back("next-candidate", relative_margin(key(k) - key(next), std::abs(key(k))));
+    if (next >= 0) m.emplace_back("next-candidate", relative_margin(key(k) - key(next), std::abs(key(k))));
     margins.push_back(std::move(m));
   }
   return margins;
@@ -681,7 +671,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     refine_compose_pick(pool, refinement, maps, samples, gates, stopped, result);
   }
 
-  // The picked symmetries in their reported order (Gates::reported_before). Only their order: which
+  // The picked symmetries in their reported order (Gates::report_key). Only their order: which
   // candidates are refined, composed and picked stays with retention alone (docs/method.md,
   // "Defaults").
   if (refining) {
@@ -690,10 +680,8 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
         Candidate& c = result.candidates[static_cast<size_t>(k)];
         c.fixed_region = fixed_region(c.query_map);
       }
-    const auto& candidates = result.candidates;
-    std::stable_sort(result.symmetries.begin(), result.symmetries.end(), [&](int a, int b) {
-      return gates.reported_before(candidates[static_cast<size_t>(a)], candidates[static_cast<size_t>(b)]);
-    });
+    const auto key = [&](int k) { return gates.report_key(result.candidates[static_cast<size_t>(k)]); };
+    std::stable_sort(result.symmetries.begin(), result.symmetries.end(), [&](int a, int b) { return key(a) > key(b); });
   }
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
   result.margins = gate_margins(result, samples, gates);

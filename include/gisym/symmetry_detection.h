@@ -138,8 +138,7 @@ using QueryMapFixedRegion = std::function<double(const Eigen::VectorXi& image)>;
 // repeated ones included, for the map refinement and the retention check; empty to skip both.
 // distortion: measures refined maps that pass the other gates, which are then gated by it
 // (empty: by coordinate score); refined maps are ranked by retention, and the symmetries
-// picked from them reported reflections first, then rotations, each in the order of
-// DetectionOptions::fixed_share_penalty.
+// picked from them reported in the order of DetectionOptions::fixed_share_penalty.
 // orientation: the orientation features at the rows of the eigenbasis; with them refined maps
 // are pulled towards reflections (see DetectionOptions::orientation_functions).
 // fixed_region: measures the picked refined symmetries when there are several, for their order
