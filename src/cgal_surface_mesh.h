@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gisym/parallel.h"
+#include "vertex_faces.h"
 
 namespace gisym {
 
@@ -36,17 +37,16 @@ inline bool is_oriented_manifold(const Eigen::MatrixXi& F, Eigen::Index n) {
   if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) return false;
   stop_point();
   // Each vertex's link (the edges opposite it, b -> c for its face (v, b, c)) one path or cycle.
-  std::vector<Eigen::Index> first(static_cast<size_t>(n) + 1, 0);
-  for (Eigen::Index f = 0; f < m; ++f)
-    for (int k = 0; k < 3; ++k) ++first[static_cast<size_t>(F(f, k)) + 1];
-  for (size_t v = 0; v < static_cast<size_t>(n); ++v) first[v + 1] += first[v];
-  std::vector<std::array<int, 2>> link(static_cast<size_t>(3 * m));
-  std::vector<Eigen::Index> next_slot(first.begin(), first.end() - 1);
-  for (Eigen::Index f = 0; f < m; ++f)
-    for (int k = 0; k < 3; ++k)
-      link[static_cast<size_t>(next_slot[static_cast<size_t>(F(f, k))]++)] = {F(f, (k + 1) % 3), F(f, (k + 2) % 3)};
+  const VertexFaces around = vertex_faces(F, n);
+  std::vector<std::array<int, 2>> link;
   for (size_t v = 0; v < static_cast<size_t>(n); ++v) {
-    const auto begin = link.begin() + first[v], end = link.begin() + first[v + 1];
+    link.clear();
+    for (int k = around.offsets[v]; k < around.offsets[v + 1]; ++k) {
+      const int f = around.faces[static_cast<size_t>(k)], at = static_cast<int>(v);
+      const int corner = F(f, 0) == at ? 0 : F(f, 1) == at ? 1 : 2;
+      link.push_back({F(f, (corner + 1) % 3), F(f, (corner + 2) % 3)});
+    }
+    const auto begin = link.begin(), end = link.end();
     if (begin == end) continue;
     // Walk forward from a link edge, then backward: a single path or cycle visits every edge.
     const auto after = [&](int c) { return std::find_if(begin, end, [c](const std::array<int, 2>& e) { return e[0] == c; }); };

@@ -7,6 +7,7 @@
 
 #include "gisym/nearest_neighbors.h"
 #include "gisym/parallel.h"
+#include "vertex_faces.h"
 
 namespace gisym {
 namespace {
@@ -48,14 +49,7 @@ Eigen::Vector3d nearest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
 
 MeshTransfer mesh_transfer(const Eigen::MatrixXd& V, const Eigen::MatrixXd& Vc, const Eigen::MatrixXi& Fc) {
   const Eigen::Index n = V.rows(), nc = Vc.rows();
-  // The triangles around each coarse vertex.
-  std::vector<int> offsets(static_cast<size_t>(nc) + 1, 0), around(static_cast<size_t>(Fc.size()));
-  for (Eigen::Index f = 0; f < Fc.rows(); ++f)
-    for (int k = 0; k < 3; ++k) ++offsets[static_cast<size_t>(Fc(f, k)) + 1];
-  for (size_t c = 0; c < static_cast<size_t>(nc); ++c) offsets[c + 1] += offsets[c];
-  std::vector<int> next(offsets.begin(), offsets.end() - 1);
-  for (Eigen::Index f = 0; f < Fc.rows(); ++f)
-    for (int k = 0; k < 3; ++k) around[static_cast<size_t>(next[static_cast<size_t>(Fc(f, k))]++)] = static_cast<int>(f);
+  const VertexFaces around = vertex_faces(Fc, nc);  // the triangles around each coarse vertex
 
   MeshTransfer out;
   out.coarse.resize(n);
@@ -71,8 +65,8 @@ MeshTransfer mesh_transfer(const Eigen::MatrixXd& V, const Eigen::MatrixXd& Vc, 
     double best = std::numeric_limits<double>::infinity();
     int best_face = -1;
     Eigen::Vector3d best_weights(1, 0, 0);
-    for (int k = offsets[static_cast<size_t>(c)]; k < offsets[static_cast<size_t>(c) + 1]; ++k) {
-      const int f = around[static_cast<size_t>(k)];
+    for (int k = around.offsets[static_cast<size_t>(c)]; k < around.offsets[static_cast<size_t>(c) + 1]; ++k) {
+      const int f = around.faces[static_cast<size_t>(k)];
       const Eigen::Vector3d a = Vc.row(Fc(f, 0)).transpose(), b = Vc.row(Fc(f, 1)).transpose(),
                             e = Vc.row(Fc(f, 2)).transpose();
       const Eigen::Vector3d w = nearest_on_triangle(p, a, b, e);
