@@ -61,6 +61,7 @@ find_package(Threads REQUIRED)           # parallel_for
 # Shared, so that consumers of the installed package need only Eigen (the rest stays private).
 add_library(gisym SHARED
   src/read_mesh.cpp
+  src/point_cloud_surface.cpp
   src/mesh_file_checks.cpp
   src/validate_mesh.cpp
   src/simplify_mesh.cpp

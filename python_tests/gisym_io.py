@@ -79,7 +79,7 @@ def source_revision():
         return "unknown"
 
 
-REPORT_MESH_KEYS = ("path", "vertices", "faces", "area", "components")
+REPORT_MESH_KEYS = ("path", "vertices", "faces", "area", "components", "point_cloud", "surface_faces", "nearest_mapped")
 REPORT_TOP_KEYS = ("status", "mesh", "options", "eigenvalues", "repeated", "pair_rotations", "eigenfunctions",
                    "groups", "candidates", "symmetries", "timings")
 EIGENFUNCTION_KEYS = ("index", "eigenvalue", "E", "E_normalized", "negative")

@@ -168,7 +168,7 @@ def make_bad_input(kind, d):
         p.mkdir()
         return p
     if kind == "unknown_extension":
-        p = d / "mesh.xyz"
+        p = d / "mesh.vtk"
         p.write_text(off_text(V, F))
         return p
     if kind == "no_extension":
@@ -236,9 +236,9 @@ def make_bad_input(kind, d):
         p = d / "degenerate.off"
         p.write_text(off_text(Vd, np.array(Fd)))
         return p
-    if kind == "no_faces":
+    if kind == "no_faces":  # read as a point cloud, but too few points for one
         p = d / "nofaces.off"
-        p.write_text(off_text(V, np.zeros((0, 3), dtype=int)))
+        p.write_text(off_text(V[:3], np.zeros((0, 3), dtype=int)))
         return p
     if kind == "two_components":
         p = d / "twocomp.off"
@@ -342,7 +342,7 @@ OBJ_CASES = {
 BAD_INPUTS = {
     "missing": "no such file",
     "directory": "is a directory, not a mesh file",
-    "unknown_extension": "unknown mesh format '.xyz'",
+    "unknown_extension": "unknown mesh format '.vtk'",
     "no_extension": "unknown mesh format ''",
     "empty": "empty file",
     "garbage_off": "not an OFF file",
@@ -356,7 +356,7 @@ BAD_INPUTS = {
     "nan_coordinate": "vertex 10 has a NaN or infinite coordinate",
     "inf_coordinate": "vertex 4 has a NaN or infinite coordinate",
     "degenerate_only": "all 77 faces are degenerate (zero area)",
-    "no_faces": "no faces",
+    "no_faces": "its 3 points span no surface",
     "two_components": "has 2 connected components, the largest holding 97.5% of the area (use --largest-component",
     "tetrahedron": "has 4 usable vertices; at least 18 are needed for 15 eigenpairs",
     "ply_truncated_binary": "face 312: list 'vertex_indices' claims 3 values, more than the file holds",

@@ -10,7 +10,7 @@ FILES = sorted(p.name for p in CORPUS.iterdir() if p.is_file())
 
 
 def test_corpus_has_seeds_of_every_format():
-    assert {n.rsplit(".", 1)[-1] for n in FILES} >= {"off", "ply", "obj", "stl"}
+    assert {n.rsplit(".", 1)[-1] for n in FILES} >= {"off", "ply", "obj", "stl", "xyz"}
 
 
 @pytest.mark.parametrize("name", FILES)

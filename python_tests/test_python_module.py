@@ -179,7 +179,7 @@ BAD_ARRAYS = {
     "faces_negative": (GOOD_V, GOOD_F - 1, ValueError, "out of range"),
     "faces_huge_index": (GOOD_V, np.where(GOOD_F == 3, 2**40, GOOD_F), ValueError, "out of range"),
     "faces_two_corners": (GOOD_V, GOOD_F[:, :2], ValueError, "shape"),
-    "faces_empty": (GOOD_V, np.zeros((0, 3), int), ValueError, "empty"),
+    "faces_empty": (GOOD_V, np.zeros((0, 4), int), ValueError, "empty"),  # (0, 3): a point cloud
     "too_few_vertices": (GOOD_V, GOOD_F, gisym.InputError, "at least 18 are needed"),
 }
 

@@ -16,6 +16,7 @@
 #include "gisym/mesh_transfer.h"
 #include "gisym/orientation_features.h"
 #include "gisym/parallel.h"
+#include "gisym/point_cloud_surface.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/simplify_mesh.h"
 
@@ -65,6 +66,17 @@ void export_matrices(const std::string& dir, const Eigen::SparseMatrix<double>& 
   write("M.mtx", M);
 }
 
+// A point cloud's points outside the processed component (left out of its surface, or on
+// another component) map as their nearest point in it does: a map for every point.
+void map_outside_by_nearest(const VertexView& V_in, const Eigen::VectorXi& to_input, DetectReport& report) {
+  std::vector<char> inside(static_cast<size_t>(V_in.rows()), 0);
+  for (const int v : to_input) inside[static_cast<size_t>(v)] = 1;
+  const Eigen::VectorXi proxy = nearest_kept_points(V_in, inside);
+  report.nearest_mapped = static_cast<int>(V_in.rows() - to_input.size());
+  for (Symmetry& sym : report.symmetries)
+    for (Eigen::Index v = 0; v < V_in.rows(); ++v) sym.map[v] = sym.map[proxy[v]];
+}
+
 }  // namespace
 
 DetectReport Detector::run(const std::string& path) const {
@@ -99,8 +111,17 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
   report.threads = thread_limit();
   StageTimer timer(report.timings);
 
-  // 1. Validate; keep one component; scale to area 1 (makes every threshold scale-free).
+  // 1. A point cloud gets its surface; validate; keep one component; scale to area 1 (makes
+  // every threshold scale-free).
   Eigen::MatrixXi F_all = F_in;
+  report.point_cloud = o.as_points || F_in.rows() == 0;
+  if (report.point_cloud) {
+    point_cloud_surface(path, V_in, o.cloud, F_all);
+    report.surface_faces = static_cast<int>(F_all.rows());
+    progress("surface: " + std::to_string(F_all.rows()) + " triangles over " + std::to_string(V_in.rows()) +
+             " points (advancing front)");
+    timer.done("surface");
+  }
   Eigen::VectorXi labels;
   validate_mesh(path, V_in, F_all, report.mesh, &labels);
   const int components = report.mesh.components;
@@ -108,7 +129,9 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
   const Eigen::MatrixXd V_scaled = exactly_rescaled(V_in);
   double largest_share = 1;
   const int keep = largest_component(V_scaled, F_all, labels, components, &largest_share);
-  if (components > 1 && !o.largest_component) {
+  // A cloud's components are its surface's, pieces the reconstruction left apart: its largest is
+  // processed, the other points mapping as their nearest point on it.
+  if (components > 1 && !o.largest_component && !report.point_cloud) {
     report.stray_area_share = 1 - largest_share;
     if (!(report.stray_area_share <= o.stray_area)) {
       char share[16];
@@ -369,6 +392,7 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
     sym.involution_share = involution_share(local);
     report.symmetries.push_back(std::move(sym));
   }
+  if (report.point_cloud) map_outside_by_nearest(V_in, to_input, report);
   timer.done("correspondence");
   return report;
 }

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "gisym/error.h"
+#include "gisym/point_cloud_surface.h"
 #include "gisym/read_mesh.h"
 #include "gisym/symmetry_detection.h"
 
@@ -137,7 +138,10 @@ Evaluation evaluate_maps(const std::string& mesh_path, const Eigen::MatrixXd& V,
                          const std::string& truth_name, const Eigen::MatrixXi& all_pairs, int max_pairs) {
   Evaluation e;
   e.mesh_path = mesh_path, e.truth_path = truth_name, e.map_paths = map_names;
-  validate_mesh(mesh_path, V, F, e.mesh);
+  e.point_cloud = F.rows() == 0;  // geodesics on the surface gisym detect reconstructs by default
+  if (e.point_cloud) point_cloud_surface(mesh_path, V, PointCloudSurfaceOptions(), F);
+  Eigen::VectorXi labels;  // connected_components(): -1 on points no face uses
+  validate_mesh(mesh_path, V, F, e.mesh, &labels);
   const int n = e.mesh.vertices;
   if (maps.size() != map_names.size()) throw std::invalid_argument("evaluate_maps: a name for every map");
   for (size_t m = 0; m < maps.size(); ++m)
@@ -147,8 +151,15 @@ Evaluation evaluate_maps(const std::string& mesh_path, const Eigen::MatrixXd& V,
     throw input_error(truth_name, "not pairs (i, j) of the mesh's vertices");
   e.truth_pairs = static_cast<int>(all_pairs.rows());
   const std::vector<int> sample = sample_vertices(e.truth_pairs, max_pairs > 0 ? max_pairs : e.truth_pairs);
-  const Eigen::MatrixXi pairs = all_pairs(sample, Eigen::all);
+  Eigen::MatrixXi pairs = all_pairs(sample, Eigen::all);
   maps.push_back(Eigen::VectorXi::LinSpaced(n, 0, n - 1));  // the identity, last
+  if (e.point_cloud) {  // images and targets off the surface measured from their nearest point on it
+    std::vector<char> on_surface(static_cast<size_t>(n));
+    for (int v = 0; v < n; ++v) on_surface[static_cast<size_t>(v)] = labels[v] >= 0;
+    const Eigen::VectorXi proxy = nearest_kept_points(V, on_surface);
+    for (Eigen::VectorXi& map : maps) map = proxy(map).eval();
+    pairs.col(1) = proxy(pairs.col(1)).eval();
+  }
 
   const auto start = std::chrono::steady_clock::now();
   HeatGeodesics geodesics(V, F);

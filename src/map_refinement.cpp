@@ -93,6 +93,12 @@ RefinedMap refine_map_on(const Eigen::MatrixXd& basis, const Eigen::VectorXd& A,
       refined.C = functional_map(basis, A, on, refined.image, K, options.projection);
       return refined;
     }
+    if (options.identity_stop > 0 && fixed_share(next) > options.identity_stop) {
+      refined.image = Eigen::Map<const Eigen::VectorXi>(on.data(), static_cast<Eigen::Index>(on.size()));
+      refined.C = Eigen::MatrixXd::Identity(K, K);
+      refined.collapsed = true;
+      return refined;
+    }
     refined.image = std::move(next);
   }
 }

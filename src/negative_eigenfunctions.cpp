@@ -4,6 +4,7 @@
 #include <map>
 #include <numeric>
 
+#include "gisym/parallel.h"
 #include "gisym/sign_sequence.h"
 
 namespace gisym {
@@ -37,15 +38,15 @@ double normalized_eigenfunction_energy(const Eigen::MatrixXd& signature, const E
 
 std::vector<EigenfunctionTest> negative_eigenfunctions(const Eigen::MatrixXd& signature, const Eigen::VectorXd& w,
                                                        const std::vector<int>& queries, double threshold) {
-  std::vector<EigenfunctionTest> tests;
-  for (int i = 0; i < signature.cols(); ++i) {
-    EigenfunctionTest t;
-    t.coordinate = i;
-    t.energy = flip_energy(signature, w, queries, {i}, i);
-    t.normalized = t.energy / flip_cost(signature, w, queries, i);
+  // One task per coordinate: each search is too small to share among the threads well.
+  std::vector<EigenfunctionTest> tests(static_cast<size_t>(signature.cols()));
+  parallel_tasks(signature.cols(), [&](long i) {
+    EigenfunctionTest& t = tests[static_cast<size_t>(i)];
+    t.coordinate = static_cast<int>(i);
+    t.energy = flip_energy(signature, w, queries, {t.coordinate}, t.coordinate);
+    t.normalized = t.energy / flip_cost(signature, w, queries, t.coordinate);
     t.negative = t.normalized <= threshold;
-    tests.push_back(t);
-  }
+  });
   return tests;
 }
 
@@ -58,11 +59,14 @@ std::vector<CouplingTest> couple_eigenfunctions(const Eigen::MatrixXd& signature
       CouplingTest t;
       t.i = negative[a];
       t.j = negative[b];
-      t.energy_ij = flip_energy(signature, w, queries, {t.i, t.j}, t.j) / flip_cost(signature, w, queries, t.j);
-      t.energy_ji = flip_energy(signature, w, queries, {t.i, t.j}, t.i) / flip_cost(signature, w, queries, t.i);
-      t.coupled = t.energy_ij > threshold && t.energy_ji > threshold;
       tests.push_back(t);
     }
+  parallel_tasks(static_cast<long>(tests.size()), [&](long k) {  // one task per pair, as above
+    CouplingTest& t = tests[static_cast<size_t>(k)];
+    t.energy_ij = flip_energy(signature, w, queries, {t.i, t.j}, t.j) / flip_cost(signature, w, queries, t.j);
+    t.energy_ji = flip_energy(signature, w, queries, {t.i, t.j}, t.i) / flip_cost(signature, w, queries, t.i);
+    t.coupled = t.energy_ij > threshold && t.energy_ji > threshold;
+  });
   return tests;
 }
 

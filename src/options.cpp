@@ -138,6 +138,14 @@ const std::vector<OptionSpec>& detect_option_specs() {
                    if (v.empty()) throw std::invalid_argument("expected a directory");
                    o.export_matrices = v;
                  }},
+      common(GISYM_FLAG("as-points", as_points,
+                 "read the input as a point cloud: its faces ignored, a surface reconstructed over its points "
+                 "(input without faces, such as .xyz, .pts or a PLY of vertices, is one anyway)")),
+      GISYM_INT("cloud-outlier-neighbors", cloud.outlier_neighbors, 1, 1000,
+                 "a point cloud's outliers: a point's isolation is its mean distance to this many nearest points"),
+      GISYM_REAL("cloud-outlier-ratio", cloud.outlier_ratio, 0, 1e6,
+                 "a cloud's point whose isolation exceeds its neighbours' median this many times is left out of "
+                 "its surface (it maps as its nearest point; 0: none)"),
       common(GISYM_FLAG("largest-component", largest_component,
                  "process the largest connected component; other vertices map to themselves")),
       common(GISYM_REAL("stray-area", stray_area, 0, 0.5,
@@ -208,6 +216,8 @@ const std::vector<OptionSpec>& detect_option_specs() {
                  "eigenfunctions of the first round of each candidate's second refinement (0: refined once)"),
       GISYM_REAL("rescue-collapse-stop", detection.rescue_collapse_stop, 0, 1,
                  "when no refined map passes the gates, the candidates are refined again, the basis growing only until a map fixes more than this share of its samples (0: no second pass)"),
+      GISYM_REAL("identity-stop", detection.identity_stop, 0, 1,
+                 "a refinement stops when a round's map fixes more than this share of its samples, scored as the identity (0: refined to the end)"),
       GISYM_INT("refine-step", detection.refinement.step, 1, 100000, "eigenfunctions added per refinement round"),
       GISYM_INT("orientation-functions", detection.orientation_functions, 0, 100,
                  "refined maps that pass the score and retention gates refined again as reflections, comparing n.(grad phi_i x grad phi_j) of the first N eigenfunctions; every refined map's orientation measured (0: off)"),

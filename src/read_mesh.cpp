@@ -5,7 +5,10 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -105,6 +108,40 @@ class SilenceOpenMesh {
   bool was_enabled_[3] = {};
 };
 
+// A text point file (.xyz, .pts): x y z first on each line, further columns (normals, colours,
+// intensities) ignored; blank lines and '#' comments skipped, and a first line holding only the
+// point count (as some .pts writers put it). Commas or semicolons may separate the values.
+void read_point_file(const std::string& path, ScannedMesh& scanned) {
+  std::ifstream in(path);
+  if (!in) throw input_error(path, "cannot be opened");
+  std::string line;
+  long long line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const size_t comment = line.find('#');
+    if (comment != std::string::npos) line.resize(comment);
+    std::array<double, 3> p{};
+    int read = 0;
+    const char* at = line.c_str();
+    for (; read < 3; ++read) {
+      while (*at == ' ' || *at == '\t' || (read > 0 && (*at == ',' || *at == ';'))) ++at;  // CSV-like too
+      char* end = nullptr;
+      p[static_cast<size_t>(read)] = std::strtod(at, &end);
+      if (end == at) break;
+      at = end;
+    }
+    if (read == 0 && line.find_first_not_of(" \t\r,;") == std::string::npos) continue;
+    if (read == 1 && line_number == 1) continue;  // the point count
+    if (read < 3)
+      throw input_error(path, "line " + std::to_string(line_number) + ": expected x y z, found '" + line.substr(0, 60) + "'");
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw input_error(path, "line " + std::to_string(line_number) + ": a coordinate is not finite");
+    scanned.points.push_back(p);
+    if ((scanned.points.size() & 0xffff) == 0) stop_point();
+  }
+  scanned.has_faces = true;  // none: a cloud
+}
+
 }  // namespace
 
 void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, ReadInfo* info) {
@@ -115,8 +152,8 @@ void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, 
   if (!fs::is_regular_file(path, ec)) throw input_error(path, "not a regular file");
   std::string ext = fs::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".off" && ext != ".ply" && ext != ".obj" && ext != ".stl")
-    throw input_error(path, "unknown mesh format '" + ext + "' (expected .off, .ply, .obj or .stl)");
+  if (ext != ".off" && ext != ".ply" && ext != ".obj" && ext != ".stl" && ext != ".xyz" && ext != ".pts")
+    throw input_error(path, "unknown mesh format '" + ext + "' (expected .off, .ply, .obj, .stl, or .xyz, .pts points)");
   const std::uintmax_t size = fs::file_size(path, ec);
   if (size == 0) throw input_error(path, "empty file");
   // The checks read the coordinates in double precision (OpenMesh's readers give float), and
@@ -126,6 +163,7 @@ void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, 
   if (ext == ".ply") check_ply_file(path, size, mesh);
   if (ext == ".obj") check_obj_file(path, mesh);
   if (ext == ".stl") check_stl_file(path, size);
+  if (ext == ".xyz" || ext == ".pts") read_point_file(path, mesh);
   if (!mesh.has_faces) {
     SoupImporter importer;
     bool ok;

@@ -164,7 +164,8 @@ std::string gates(const DetectionResult& detection) {
 std::string largest_component_note(const DetectReport& r, const DetectOptions& options) {
   if (!r.used_largest_component) return "";
   const std::string others = std::to_string(r.mesh.vertices - r.used_vertices - r.mesh.unreferenced_vertices) +
-                             " vertices of the others map to themselves";
+                             (r.point_cloud ? " points of the others map as their nearest processed point"
+                                            : " vertices of the others map to themselves");
   if (r.stray_components == 0)
     return "the largest of " + std::to_string(r.mesh.components) + " components was processed; the " + others;
   char share[64];
@@ -180,7 +181,13 @@ std::vector<std::string> notes(const DetectReport& r, const DetectOptions& optio
   if (r.read.polygon_faces > 0) out.push_back(std::to_string(r.read.polygon_faces) + " polygon faces were fan-triangulated");
   if (r.read.rejected_faces > 0) out.push_back(std::to_string(r.read.rejected_faces) + " faces with fewer than 3 corners were ignored");
   if (r.mesh.degenerate_faces > 0) out.push_back(std::to_string(r.mesh.degenerate_faces) + " degenerate (zero-area) faces were dropped");
-  if (r.mesh.unreferenced_vertices > 0)
+  if (r.point_cloud)
+    out.push_back("a point cloud of " + std::to_string(r.mesh.vertices) + " points: a surface of " +
+                  std::to_string(r.surface_faces) + " triangles was reconstructed over them (advancing front)" +
+                  (r.nearest_mapped > 0 ? "; the " + std::to_string(r.nearest_mapped) +
+                                              " points off the surface processed map as their nearest point on it"
+                                        : ""));
+  else if (r.mesh.unreferenced_vertices > 0)
     out.push_back(std::to_string(r.mesh.unreferenced_vertices) + " vertices used by no face map to themselves");
   if (r.mesh.duplicate_vertices > 0)
     out.push_back(std::to_string(r.mesh.duplicate_vertices) +
@@ -223,7 +230,8 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     << ", \"duplicate_vertices\": " << r.mesh.duplicate_vertices
     << ", \"used_vertices\": " << r.used_vertices << ", \"used_largest_component\": " << boolean(r.used_largest_component)
     << ", \"stray_components\": " << r.stray_components << ", \"stray_area_share\": " << num(r.stray_area_share)
-    << ", \"solved_vertices\": " << r.solved_vertices << "},\n";
+    << ", \"solved_vertices\": " << r.solved_vertices << ", \"point_cloud\": " << boolean(r.point_cloud)
+    << ", \"surface_faces\": " << r.surface_faces << ", \"nearest_mapped\": " << r.nearest_mapped << "},\n";
   j << "  \"options\": {";
   bool first = true;
   for (const auto& spec : detect_option_specs()) {
@@ -297,6 +305,7 @@ std::string evaluation_json(const Evaluation& e) {
   j << "\n  ],\n  \"identity\": " << summary(e.identity) << ",\n";
   j << "  \"best\": " << quote(e.map_paths[static_cast<size_t>(e.best)]) << ",\n";
   j << "  \"geodesic_vertices\": " << e.geodesic_vertices << ",\n";
+  j << "  \"point_cloud\": " << boolean(e.point_cloud) << ",\n";
   j << "  \"seconds\": " << num(e.seconds) << "\n}\n";
   return j.str();
 }

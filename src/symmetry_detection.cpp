@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <mutex>
+#include <set>
 
 #include "gisym/parallel.h"
 
@@ -220,9 +222,15 @@ class SignSequenceMaps {
   // The map the signs induce on the coarse queries (all: false) or on every query (true), as
   // images of the queries (positions in `queries`; only the coarse ones' are set when all is
   // false). Nearest neighbours exact: all pairs, faster than a kd-tree in d dimensions and for
-  // the far-off queries of wrong sequences.
-  const Eigen::VectorXi& induced_map(const SignSequence& signs, bool all) const {
-    InducedMap& m = induced_[signs];
+  // the far-off queries of wrong sequences. Called from parallel tasks: the cache is locked
+  // while it is read or written, not while a part is found (a part found twice is the same).
+  Eigen::VectorXi induced_map(const SignSequence& signs, bool all) const {
+    InducedMap m;
+    {
+      const std::lock_guard<std::mutex> lock(induced_mutex_);
+      const auto cached = induced_.find(signs);
+      if (cached != induced_.end()) m = cached->second;
+    }
     if (m.image.size() == 0) m.image.setZero(static_cast<Eigen::Index>(q_.queries.size()));
     const auto find = [&](const std::vector<int>& positions) {
       std::vector<int> on;
@@ -232,14 +240,21 @@ class SignSequenceMaps {
       all_pairs_nearest(signed_queries(q_.s, on, signs), rows_, nearest, d2);
       m.image(positions) = nearest;
     };
+    const bool found = !m.coarse || (all && !m.rest);
     if (!m.coarse) find(q_.coarse_positions), m.coarse = true;
     if (all && !m.rest) find(q_.rest_positions), m.rest = true;
+    if (found) {
+      const std::lock_guard<std::mutex> lock(induced_mutex_);
+      InducedMap& stored = induced_[signs];
+      if (!stored.coarse || (m.rest && !stored.rest)) stored = m;
+    }
     return m.image;
   }
 
   const QuerySamples& q_;
   const MapScores& scores_;
   const RowMatrix rows_;  // the signature, row-major
+  mutable std::mutex induced_mutex_;
   mutable std::map<SignSequence, InducedMap> induced_;
 };
 
@@ -263,7 +278,8 @@ struct EigenbasisRefinement {
   Candidate refined(const Candidate& c, const MapRefinementOptions& options, int sign) const {
     const Orientation oriented{orientation, sign};
     RefinedMap r = refine_map_on(scores.basis, q.w, q.coarse, coarse_start(c), options, oriented);
-    r.image = map_among(scores.basis, r.C, q.queries, oriented);
+    r.image = r.collapsed ? Eigen::Map<const Eigen::VectorXi>(q.queries.data(), static_cast<Eigen::Index>(q.queries.size()))
+                          : map_among(scores.basis, r.C, q.queries, oriented);
     Candidate out = scores.score(q.signs_of(r.image, q.queries), c.source + "+zoomout", r.image);
     out.score = functional_score(r.C, r.image);
     if (orientation) {
@@ -323,17 +339,18 @@ std::vector<SignSequence> best_sequences(const Eigen::MatrixXd& s, const Eigen::
   RowMatrix data(static_cast<Eigen::Index>(points.size()), dims);
   for (size_t r = 0; r < points.size(); ++r) data.row(static_cast<Eigen::Index>(r)) = s.row(points[r]).head(dims);
   const Eigen::MatrixXd head = s.leftCols(dims);
-  std::vector<std::pair<double, unsigned long>> ranked;
-  Eigen::VectorXi nearest;
-  Eigen::VectorXd d2;
-  for (unsigned long mask = 1; mask < (1ul << dims); ++mask) {
+  std::vector<std::pair<double, unsigned long>> ranked((1ul << dims) - 1);
+  parallel_tasks(static_cast<long>(ranked.size()), [&](long k) {  // each search too small to share
+    const unsigned long mask = static_cast<unsigned long>(k) + 1;
     const SignSequence signs = from_mask(mask, dims);
+    Eigen::VectorXi nearest;
+    Eigen::VectorXd d2;
     all_pairs_nearest(signed_queries(head, queries, signs), data, nearest, d2);
     double e = 0;
     for (size_t r = 0; r < queries.size(); ++r) e += w[queries[r]] * d2[static_cast<Eigen::Index>(r)];
     const double id = identity_energy(head, w, queries, signs);
-    ranked.emplace_back(by_score ? e / id : e, mask);
-  }
+    ranked[static_cast<size_t>(k)] = {by_score ? e / id : e, mask};
+  });
   std::stable_sort(ranked.begin(), ranked.end());
   std::vector<SignSequence> best;
   for (size_t k = 0; k < ranked.size() && static_cast<int>(k) < count; ++k) {
@@ -348,15 +365,28 @@ std::vector<SignSequence> best_sequences(const Eigen::MatrixXd& s, const Eigen::
 // The candidate sign sequences, each scored once (the identity left out).
 class CandidatePool {
  public:
+  using Sequences = std::vector<std::pair<SignSequence, std::string>>;  // signs and source
   CandidatePool(const SignSequenceMaps& maps, int refine_iterations) : maps_(maps), refine_iterations_(refine_iterations) {}
-  void add(const SignSequence& signs, const std::string& source) {
-    if (is_identity(signs) || pool_.count(signs)) return;
-    pool_.emplace(signs, maps_.evaluate(signs, source));
-  }
-  // `signs` and their sign refinement (SignSequenceMaps::refine).
-  void add_refined(const SignSequence& signs, const std::string& source) {
-    add(signs, source);
-    add(maps_.refine(signs, refine_iterations_), source + "+refined");
+  // Each of `sequences` and, after it, its sign refinement (SignSequenceMaps::refine; source
+  // + "+refined"), in this order: a sequence met again keeps its first source. The refinements,
+  // then the scores, are computed in parallel tasks.
+  void add_refined(const Sequences& sequences) {
+    Sequences all(2 * sequences.size());
+    parallel_tasks(static_cast<long>(sequences.size()), [&](long k) {
+      const auto& [signs, source] = sequences[static_cast<size_t>(k)];
+      all[2 * k] = {signs, source};
+      all[2 * k + 1] = {maps_.refine(signs, refine_iterations_), source + "+refined"};
+    });
+    std::vector<size_t> fresh;  // first occurrences of sequences not yet in the pool
+    std::set<SignSequence> met;
+    for (size_t k = 0; k < all.size(); ++k)
+      if (!is_identity(all[k].first) && !pool_.count(all[k].first) && met.insert(all[k].first).second) fresh.push_back(k);
+    std::vector<Candidate> scored(fresh.size());
+    parallel_tasks(static_cast<long>(fresh.size()), [&](long j) {
+      const auto& [signs, source] = all[fresh[static_cast<size_t>(j)]];
+      scored[static_cast<size_t>(j)] = maps_.evaluate(signs, source);
+    });
+    for (size_t j = 0; j < fresh.size(); ++j) pool_.emplace(all[fresh[j]].first, std::move(scored[j]));
   }
   std::vector<Candidate> list() const {
     std::vector<Candidate> out;
@@ -376,26 +406,28 @@ class CandidatePool {
 void add_candidates(CandidatePool& pool, const std::vector<std::vector<int>>& groups, const Eigen::MatrixXd& signature,
                     const Eigen::VectorXd& weights, const std::vector<int>& queries, const DetectionOptions& options) {
   const int d = static_cast<int>(signature.cols());
+  CandidatePool::Sequences sequences;
   std::vector<SignSequence> group_sequences;
   for (const auto& g : groups) {
     SignSequence signs(static_cast<size_t>(d), 1);
     for (const int c : g) signs[static_cast<size_t>(c)] = -1;
     group_sequences.push_back(signs);
-    pool.add_refined(signs, "paper-group");
+    sequences.emplace_back(signs, "paper-group");
   }
   for (size_t a = 0; a < group_sequences.size(); ++a)
     for (size_t b = a + 1; b < group_sequences.size(); ++b)
-      pool.add_refined(compose(group_sequences[a], group_sequences[b]), "paper-composition");
+      sequences.emplace_back(compose(group_sequences[a], group_sequences[b]), "paper-composition");
   const int seed_dims = std::min(options.seed_dims, d);
   if (seed_dims > 0)
     for (const auto& signs : best_sequences(signature, weights, subsample(queries, 250), sample_vertices(static_cast<int>(signature.rows()), 2000), seed_dims, options.seed_count,
                                             options.rank_by_score))
-      pool.add_refined(signs, "seed");
+      sequences.emplace_back(signs, "seed");
   if (options.exhaustive)
     for (const auto& signs : best_sequences(signature, weights, subsample(queries, options.exhaustive_samples),
                                             sample_vertices(static_cast<int>(signature.rows()), 4 * options.exhaustive_samples), d,
                                             options.seed_count, options.rank_by_score))
-      pool.add_refined(signs, "exhaustive");
+      sequences.emplace_back(signs, "exhaustive");
+  pool.add_refined(sequences);
 }
 
 // The gates a candidate must pass to be a symmetry, and the ranking of candidates.
@@ -525,6 +557,7 @@ class CandidateRefinement {
     unnamed.source.clear();
     MapRefinementOptions rounds = refinement;
     rounds.first = first;
+    rounds.identity_stop = gates_.options.identity_stop;
     Candidate r = measure(eigenbasis_.refined(unnamed, rounds, 0));
     r.collapse_stopped = rounds.collapse_stop > 0;
     if (eigenbasis_.orientation && gates_.commutes(r)) {
@@ -569,13 +602,15 @@ void refine_compose_pick(CandidatePool& pool, CandidateRefinement& refinement, c
   for (const int p : distinct(samples, list, options.max_symmetries, [&](const Candidate& c) { return gates.composable(c); }))
     good.push_back(list[static_cast<size_t>(p)].signs);
   std::vector<Candidate> compositions;
+  CandidatePool::Sequences pool_compositions;  // unrefined maps: compositions join the pool
   for (size_t a = 0; a < good.size(); ++a)
     for (size_t b = a + 1; b < good.size(); ++b) {
       const SignSequence signs = compose(good[a], good[b]);
       if (is_identity(signs)) continue;
-      if (!gates.refining) pool.add_refined(signs, "composition");
+      if (!gates.refining) pool_compositions.emplace_back(signs, "composition");
       else compositions.push_back(maps.evaluate(signs, "composition"));
     }
+  pool.add_refined(pool_compositions);
   if (gates.refining) refinement.refine(compositions, rounds);
   result.candidates = current();
   const double best = best_retention(result, gates);

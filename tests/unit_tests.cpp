@@ -16,6 +16,7 @@
 
 #include "gisym/correspondence.h"
 #include "gisym/edge_graph.h"
+#include "gisym/error.h"
 #include "gisym/fixed_region.h"
 #include "gisym/laplace_spectrum.h"
 #include "gisym/laplacian.h"
@@ -26,6 +27,7 @@
 #include "gisym/orientation_features.h"
 #include "gisym/pair_rotation.h"
 #include "gisym/parallel.h"
+#include "gisym/point_cloud_surface.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/sign_sequence.h"
 #include "gisym/simplify_mesh.h"
@@ -501,21 +503,30 @@ void test_edge_paths() {
         "edge paths from two sources: the smaller single-source distance (worst difference " + std::to_string(worst) + ")");
 }
 
+// The area-1 ellipsoid's first 20 eigenfunctions, its mirror x -> -x as a vertex map and every
+// other vertex as samples: refine_map_on's test case.
+struct EllipsoidMirror {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  Eigen::VectorXd A;
+  Eigen::MatrixXd basis;
+  Eigen::VectorXi mirror;
+  std::vector<int> on;
+  EllipsoidMirror() : basis(ellipsoid_eigenbasis(20, V, F, A)) {
+    Eigen::VectorXd d2;
+    gisym::NearestNeighbors(gisym::RowMatrix(V)).nearest(gisym::RowMatrix(V * Eigen::Vector3d(-1, 1, 1).asDiagonal()), mirror, d2);
+    for (int v = 0; v < V.rows(); v += 2) on.push_back(v);
+  }
+};
+
 // refine_map_on's projections on the area-1 ellipsoid, from its mirror x -> -x with every third
 // sample sent to an arbitrary vertex: under MapProjection::Involution each round's C is symmetric
 // and orthogonal (C^2 = I, as an involution's pull-back is), under Orthogonal orthogonal; both
 // recover the mirror on the samples (within two mean edge lengths: the images are samples).
 void test_map_projection() {
-  Eigen::MatrixXd V;
-  Eigen::MatrixXi F;
-  Eigen::VectorXd A;
-  const Eigen::MatrixXd basis = ellipsoid_eigenbasis(20, V, F, A);
-  Eigen::VectorXi mirror;
-  Eigen::VectorXd d2;
-  gisym::NearestNeighbors(gisym::RowMatrix(V)).nearest(gisym::RowMatrix(V * Eigen::Vector3d(-1, 1, 1).asDiagonal()), mirror, d2);
+  const EllipsoidMirror e;
+  const auto& [V, F, A, basis, mirror, on] = e;
   const double edge = gisym::belkin_kernel_width(V, F, 1.0);  // the mean edge length
-  std::vector<int> on;
-  for (int v = 0; v < V.rows(); v += 2) on.push_back(v);
   Eigen::VectorXi start(static_cast<Eigen::Index>(on.size()));
   for (size_t r = 0; r < on.size(); ++r)
     start[static_cast<Eigen::Index>(r)] = r % 3 == 0 ? static_cast<int>((r * 7919) % static_cast<size_t>(V.rows())) : mirror[on[r]];
@@ -538,9 +549,82 @@ void test_map_projection() {
   }
 }
 
+// refine_map_on's identity stop on the area-1 ellipsoid: from near the identity (every third
+// sample sent to an arbitrary vertex) the rounds end as the identity unstopped, and stopped they
+// end early as collapsed, with C = I and the identity on the samples; from near the mirror the stop
+// changes nothing (the mirror fixes no sample).
+void test_identity_stop() {
+  const EllipsoidMirror e;
+  const auto& [V, F, A, basis, mirror, on] = e;
+  const Eigen::Map<const Eigen::VectorXi> identity(on.data(), static_cast<Eigen::Index>(on.size()));
+  for (const bool from_mirror : {false, true}) {
+    Eigen::VectorXi start(static_cast<Eigen::Index>(on.size()));
+    for (size_t r = 0; r < on.size(); ++r)
+      start[static_cast<Eigen::Index>(r)] = r % 3 == 0 ? static_cast<int>((r * 7919) % static_cast<size_t>(V.rows()))
+                                                       : (from_mirror ? mirror[on[r]] : on[r]);
+    gisym::MapRefinementOptions options;
+    const gisym::RefinedMap full = gisym::refine_map_on(basis, A, on, start, options);
+    options.identity_stop = 0.95;
+    const gisym::RefinedMap stopped = gisym::refine_map_on(basis, A, on, start, options);
+    const double fixed = (full.image.array() == identity.array()).cast<double>().mean();
+    const bool as_identity = stopped.collapsed && stopped.image == identity &&
+                             stopped.C == Eigen::MatrixXd::Identity(basis.cols(), basis.cols());
+    if (from_mirror)
+      check(!stopped.collapsed && stopped.image == full.image && stopped.C == full.C && fixed < 0.05,
+            "identity stop from near the mirror: not stopped, the same map (it fixes " + std::to_string(fixed) + " of the samples)");
+    else
+      check(as_identity && fixed > 0.95, "identity stop from near the identity: stopped as the identity (unstopped, the map fixes " +
+                                             std::to_string(fixed) + " of the samples, > 0.95)");
+  }
+}
+
 // parallel_for and parallel_tasks: every index once, on the threads the limit allows (nested
 // calls on their own thread), exceptions rethrown; all_pairs_nearest's answers the same on one
 // thread and on four.
+// point_cloud_surface over an icosphere's vertices stretched to an ellipsoid, with an outlier far
+// off and a duplicate: a closed surface over the others (Euler: 2n - 4 triangles, every edge in
+// two), and nearest_kept_points sends the two left out to their nearest points on it.
+void test_point_cloud_surface() {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi mesh_faces;
+  icosphere(3, V, mesh_faces);  // 642 vertices
+  V = V * Eigen::Vector3d(1.0, 0.7, 0.4).asDiagonal();
+  const Eigen::Index n = V.rows();
+  Eigen::MatrixXd P(n + 2, 3);
+  P << V, 3 * V.row(5), V.row(9);  // an outlier (3 radii out), a duplicate of point 9
+  Eigen::MatrixXi F;
+  gisym::point_cloud_surface("ellipsoid", P, gisym::PointCloudSurfaceOptions(), F);
+  std::vector<char> used(static_cast<size_t>(P.rows()), 0);
+  std::map<std::pair<int, int>, int> edges;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      used[static_cast<size_t>(F(f, c))] = 1;
+      const int a = F(f, c), b = F(f, (c + 1) % 3);
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  const long on_surface = std::count(used.begin(), used.end(), 1);
+  const bool closed = std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second == 2; });
+  const bool left_out = !used[static_cast<size_t>(n)] && !(used[9] && used[static_cast<size_t>(n + 1)]);
+  check(on_surface == n && F.rows() == 2 * n - 4 && closed && left_out,
+        "point cloud surface: " + std::to_string(on_surface) + " of " + std::to_string(n) + " points on " +
+            std::to_string(F.rows()) + " triangles (closed: " + (closed ? "yes" : "no") + ")");
+  const Eigen::VectorXi proxy = gisym::nearest_kept_points(P, used);
+  const int twin = used[9] ? 9 : static_cast<int>(n + 1), other = used[9] ? static_cast<int>(n + 1) : 9;
+  Eigen::Index nearest = 0;  // the outlier's, by brute force
+  (V.rowwise() - P.row(n)).rowwise().squaredNorm().minCoeff(&nearest);
+  check(proxy[n] == static_cast<int>(nearest) && proxy[other] == twin && proxy[0] == 0,
+        "nearest kept points: the outlier to its nearest point on the surface, the duplicate to its twin");
+  Eigen::MatrixXi none;
+  std::string refused;  // flat points: an input error naming the file
+  try {
+    gisym::point_cloud_surface("flat", V.leftCols(2) * Eigen::MatrixXd::Identity(2, 3), gisym::PointCloudSurfaceOptions(), none);
+  } catch (const gisym::Error& e) {
+    if (e.kind() == gisym::ErrorKind::Input) refused = e.what();
+  }
+  check(refused.find("flat: its 642 points span no surface") != std::string::npos && none.rows() == 0,
+        "point cloud surface: none over flat points (" + refused + ")");
+}
+
 void test_parallel() {
   const gisym::ThreadLimit three(3);
   std::vector<int> visits(1000, 0);
@@ -607,11 +691,13 @@ int main() {
   test_belkin_spectrum();
   test_correspondence_search();
   test_map_projection();
+  test_identity_stop();
   test_orientation_features();
   test_simplify_and_transfer();
   test_oriented_manifold_check();
   test_fixed_region();
   test_edge_paths();
+  test_point_cloud_surface();
   std::printf("%d passed, %d failed\n", checks - failures, failures);
   return failures == 0 ? 0 : 1;
 }

@@ -11,6 +11,7 @@
 #include "gisym/laplace_spectrum.h"
 #include "gisym/memory_estimate.h"
 #include "gisym/pair_rotation.h"
+#include "gisym/point_cloud_surface.h"
 #include "gisym/read_mesh.h"
 #include "gisym/symmetry_detection.h"
 #include "gisym/validate_mesh.h"
@@ -61,6 +62,11 @@ struct DetectOptions {
   int distortion_sources = 12;
   // ... to this many targets among the samples.
   int distortion_targets = 500;
+  // Read the input as a point cloud: its faces ignored, a surface reconstructed over its points
+  // (point_cloud_surface.h), of which the largest component is processed (as with
+  // largest_component). Input without faces (.xyz, .pts, a PLY of vertices) is one anyway.
+  bool as_points = false;
+  PointCloudSurfaceOptions cloud;  // how a cloud's surface is made
   // Process the largest connected component (by area), the other vertices mapping to
   // themselves; else such a mesh is refused ...
   bool largest_component = false;
@@ -112,6 +118,9 @@ struct DetectReport {
   std::string mesh_path;
   ReadInfo read;
   MeshInfo mesh;
+  bool point_cloud = false;         // the input was a point cloud (no faces, or DetectOptions::as_points)
+  int surface_faces = 0;            // ... the triangles reconstructed over its points
+  int nearest_mapped = 0;           // ... its points outside the processed component: each maps as its nearest one in it
   int used_vertices = 0;            // vertices in the processed component
   int solved_vertices = 0;          // ... and in the mesh solved on: its simplification (solve_vertices), or itself
   bool used_largest_component = false;

@@ -55,13 +55,15 @@ struct Evaluation {
   double seconds = 0;                         // geodesics and errors, reading excluded
   int geodesic_vertices = 0;                  // > 0: geodesics solved on a simplification of this many
                                               // vertices (HeatGeodesics::simplified_vertices())
+  bool point_cloud = false;                   // no faces: geodesics on the surface reconstructed over the
+                                              // points (point_cloud_surface.h), points off it by their nearest
 };
 
 // The pairs evaluate_maps() measures by default (`gisym eval --max-pairs`): one heat solve each,
 // and a share's sampling error at 2000 pairs is about 1%.
 constexpr int kDefaultMaxPairs = 2000;
 
-// Reads the mesh (read_mesh, validate_mesh; several components allowed), the pairs and every map,
+// Reads the mesh or point cloud (read_mesh, validate_mesh; several components allowed), the pairs and every map,
 // then measures them on at most `max_pairs` pairs (an evenly strided sample of the file's pairs;
 // 0: all). The time grows with the distinct j: one heat solve each. Throws gisym::Error.
 Evaluation evaluate_maps(const std::string& mesh_path, const std::vector<std::string>& map_paths,

@@ -33,6 +33,10 @@ struct MapRefinementOptions {
   // symmetric shape's map can slide to the identity as finer eigenfunctions join; so does a
   // partial symmetry's, which is how it is told apart; hence stopped only when asked.
   double collapse_stop = 0;
+  // The identity stop: when a round's map fixes more than this share of the vertices `on`, the
+  // refinement ends there as collapsed (RefinedMap::collapsed): a map that far gone ends as the
+  // identity, and the rounds that remain are the most costly. 0: never stopped.
+  double identity_stop = 0;
   // Orthogonal for the detection's rounds (docs/method.md, "Defaults"); the reported maps'
   // rounds take DetectOptions::final_projection.
   MapProjection projection = MapProjection::Orthogonal;
@@ -54,6 +58,7 @@ struct Orientation {
 struct RefinedMap {
   Eigen::VectorXi image;
   Eigen::MatrixXd C;
+  bool collapsed = false;  // stopped by options.identity_stop: image is then the identity, C = I
 };
 
 // The ZoomOut rounds on the vertices `on`, from the images `image` (image[r] = T(on[r]), any

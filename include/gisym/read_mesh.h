@@ -1,4 +1,5 @@
-// Stage 1a: read a triangle mesh from OFF, PLY (ASCII or binary), OBJ or STL with OpenMesh.
+// Stage 1a: read a triangle mesh from OFF, PLY (ASCII or binary), OBJ or STL with OpenMesh, or a
+// point cloud: a PLY of vertices only, or .xyz / .pts text (x y z per line, extra columns ignored).
 #pragma once
 #include <Eigen/Core>
 #include <string>
@@ -12,7 +13,7 @@ struct ReadInfo {
 };
 
 // Reads `path` into V (#V x 3, the file's own vertex order, double precision) and F (#F x 3,
-// 0-based, polygons fan-triangulated). Throws gisym::Error (ErrorKind::Input) naming the file
+// 0-based, polygons fan-triangulated; empty for a point cloud). Throws gisym::Error (ErrorKind::Input) naming the file
 // when it is missing, not a regular file, of an unknown format, or unreadable.
 void read_mesh(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F, ReadInfo* info = nullptr);
 

@@ -71,6 +71,10 @@ struct DetectionOptions {
   // map fixes this share of the samples (MapRefinementOptions::collapse_stop; docs/method.md, "Defaults"); 0: no second
   // pass.
   double rescue_collapse_stop = 0.15;
+  // A refinement round whose map fixes more than this share of the samples ends the refinement:
+  // the map is collapsing to the identity, and is scored as the identity, which no gate passes
+  // (MapRefinementOptions::identity_stop; docs/method.md, "Defaults"); 0: refined to the end.
+  double identity_stop = 0.95;
 };
 
 // One candidate sign sequence and how it scored.

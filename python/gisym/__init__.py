@@ -86,9 +86,10 @@ MeshLike = Union[str, os.PathLike, tuple, list, Any]
 
 def _mesh_arrays(V: Any, F: Any) -> tuple[np.ndarray, np.ndarray]:
     """V (n, 3) float64 and F (m, k >= 3) int32, checked: TypeError / ValueError on bad arrays.
-    Arrays of those dtypes are passed on as they are, in any memory layout (no copy)."""
+    Arrays of those dtypes are passed on as they are, in any memory layout (no copy). F None: a
+    point cloud (F of shape (0, 3))."""
     V = np.asarray(V)
-    F = np.asarray(F)
+    F = np.zeros((0, 3), dtype=np.int32) if F is None else np.asarray(F)
     if V.dtype.kind not in "iuf":
         raise TypeError("vertices: expected an array of numbers, got dtype %s" % V.dtype)
     if V.ndim != 2 or V.shape[1] != 3:
@@ -102,7 +103,7 @@ def _mesh_arrays(V: Any, F: Any) -> tuple[np.ndarray, np.ndarray]:
         raise TypeError("faces: expected an array of integers, got dtype %s" % F.dtype)
     if F.ndim != 2 or F.shape[1] < 3:
         raise ValueError("faces: expected shape (m, 3), or (m, k) for polygons of k corners; got %s" % (F.shape,))
-    if F.shape[0] == 0:
+    if F.shape[0] == 0 and F.shape[1] != 3:
         raise ValueError("faces: empty")
     bad = (F < 0) | (F >= V.shape[0])
     if bad.any():
@@ -111,16 +112,21 @@ def _mesh_arrays(V: Any, F: Any) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _as_mesh(mesh: MeshLike) -> tuple[str, np.ndarray | None, np.ndarray | None]:
-    """(name, V, F) of a path (V, F None: the library reads it), a trimesh.Trimesh or a (V, F) pair."""
+    """(name, V, F) of a path (V, F None: the library reads it), a trimesh.Trimesh or
+    trimesh.PointCloud, a (V, F) pair, or the (n, 3) points of a cloud (F then has no rows)."""
     if isinstance(mesh, (str, os.PathLike)):
         return os.fspath(mesh), None, None
-    if hasattr(mesh, "vertices") and hasattr(mesh, "faces"):
-        V, F = _mesh_arrays(mesh.vertices, mesh.faces)
+    if hasattr(mesh, "vertices"):
+        V, F = _mesh_arrays(mesh.vertices, getattr(mesh, "faces", None))
         return "<trimesh>", V, F
     if isinstance(mesh, (tuple, list)) and len(mesh) == 2:
         V, F = _mesh_arrays(*mesh)
         return "<arrays>", V, F
-    raise TypeError("mesh: expected a path, a trimesh.Trimesh or a pair (vertices, faces), got %s" % type(mesh).__name__)
+    if isinstance(mesh, np.ndarray):
+        V, F = _mesh_arrays(mesh, None)
+        return "<points>", V, F
+    raise TypeError("mesh: expected a path, a trimesh.Trimesh or PointCloud, a pair (vertices, faces) or an (n, 3) "
+                    "array of points, got %s" % type(mesh).__name__)
 
 
 def _stoppable(call, *args):
@@ -214,9 +220,10 @@ class Result:
 
 
 def detect(mesh: MeshLike, *, eigenvectors: bool = False, **options: Any) -> Result:
-    """The global intrinsic symmetries of `mesh`: a path (OFF, PLY, OBJ, STL), a trimesh.Trimesh,
-    or a pair (V, F) of arrays (V: (n, 3) numbers; F: (m, 3) vertex indices, or (m, k) polygons,
-    fan-triangulated). Returns a Result; raises InputError (invalid mesh: the CLI's exit 3),
+    """The global intrinsic symmetries of `mesh`: a path (OFF, PLY, OBJ, STL; .xyz, .pts or a PLY of
+    vertices for a point cloud), a trimesh.Trimesh, or a pair (V, F) of arrays (V: (n, 3) numbers;
+    F: (m, 3) vertex indices, or (m, k) polygons, fan-triangulated). A point cloud: an (n, 3) array,
+    (V, None) or a trimesh.PointCloud; its surface is reconstructed over its points (as_points). Returns a Result; raises InputError (invalid mesh: the CLI's exit 3),
     ComputationError (exit 4), TypeError / ValueError (bad arrays or options), KeyboardInterrupt
     (Ctrl-C stops the run within about a second). Maps are the CLI's, byte for byte.
     eigenvectors=True keeps the eigenvectors in Result.eigenvectors.

@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 from typing import Any, Iterable, Union
 
-MESH_SUFFIXES = (".off", ".ply", ".obj", ".stl")
+MESH_SUFFIXES = (".off", ".ply", ".obj", ".stl", ".xyz", ".pts")  # meshes and point clouds
 SUMMARY_COLUMNS = ["mesh", "output", "status", "error", "vertices", "symmetries", "score", "distortion", "seconds",
                    "reused"]
 

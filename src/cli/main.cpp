@@ -107,7 +107,11 @@ size_t detect_one(const std::string& mesh, const std::string& out_dir, const gis
   if (options.colored) gisym::read_mesh(mesh, V, F);  // the PLY shows the mesh as read
   gisym::write_outputs(out_dir, report, options, V, F);
   if (!quiet) {
-    std::cout << mesh << ": " << report.used_vertices << " vertices, d = " << report.signature.size() << ", "
+    if (report.point_cloud)
+      std::cout << mesh << ": " << report.mesh.vertices << " points (" << report.used_vertices << " on its surface)";
+    else
+      std::cout << mesh << ": " << report.used_vertices << " vertices";
+    std::cout << ", d = " << report.signature.size() << ", "
               << report.symmetries.size() << " symmetr" << (report.symmetries.size() == 1 ? "y" : "ies") << " found\n";
     for (size_t k = 0; k < report.symmetries.size(); ++k) {
       const auto& s = report.symmetries[k];
@@ -252,6 +256,8 @@ int eval(const std::vector<std::string>& args) {
               e.mesh_path.c_str(), e.mesh.vertices, e.mesh.components, e.mesh.components == 1 ? "" : "s",
               e.truth_path.c_str(), e.pairs, e.truth_pairs, e.targets, e.seconds);
   std::printf("pair error = geodesic distance(predicted image, true image) / sqrt(area)\n");
+  if (e.point_cloud)
+    std::printf("a point cloud: geodesics on the surface reconstructed over its points, as gisym detect makes it\n");
   if (e.geodesic_vertices > 0)
     std::printf("geodesics on a simplification to %d vertices: the heat method underflows on the mesh itself\n",
                 e.geodesic_vertices);
