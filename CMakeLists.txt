@@ -68,6 +68,7 @@ add_library(gisym SHARED
   src/memory_estimate.cpp
   src/edge_graph.cpp
   src/laplacian.cpp
+  src/point_cloud_laplacian.cpp
   src/laplace_spectrum.cpp
   src/refine_spectrum.cpp
   src/restricted_signature.cpp

@@ -130,6 +130,38 @@ def test_eval_reads_a_cloud(tmp_path, body):
     assert e["identity"]["within"]["0.05"] < 0.5  # the floor is far below
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_noisy_cloud_keeps_the_mirror(tmp_path, body, seed):
+    """Gaussian noise of 1% of √area on every coordinate (0.7 point spacings): the Laplacians made
+    from the points' local fans keep the mirror (measured 87-96% of pairs within 0.05·√area over
+    these seeds; asserted 75%), where those of the jagged surface reconstructed over them found no
+    symmetry on any of the three (--cloud-laplacian-neighbors 0)."""
+    V, F = body
+    P, origin, real = make_cloud(V, F, "noise1", seed=seed)
+    write_xyz(tmp_path / "noisy.xyz", P)
+    out, _ = detect(tmp_path, tmp_path / "noisy.xyz")
+    o = validate_outputs(out, len(P))
+    assert o.report["mesh"]["cloud_laplacian"] is True
+    _, T = read_symmetry_file(out / "symmetry-0.txt")
+    mesh_map = np.arange(len(V))
+    mesh_map[origin] = origin[T]
+    assert within(mesh_map, tmp_path) >= 0.75
+
+
+def test_large_cloud_is_solved_on_an_even_subsample(tmp_path, body):
+    """A cloud of more points than --solve-vertices: its surface and Laplacians are made over a
+    grid subsample of at most that many points, every other point mapping as its nearest one."""
+    V, _ = body
+    write_xyz(tmp_path / "body.xyz", V)
+    out, _ = detect(tmp_path, tmp_path / "body.xyz", ["--solve-vertices", "1500"])
+    o = validate_outputs(out, len(V))
+    mesh = o.report["mesh"]
+    assert 1200 <= mesh["cloud_sampled"] <= 1500 and mesh["cloud_laplacian"] is True, mesh
+    assert mesh["nearest_mapped"] >= len(V) - mesh["cloud_sampled"], mesh
+    _, T = read_symmetry_file(out / "symmetry-0.txt")
+    assert within(T, tmp_path) >= WITHIN
+
+
 @pytest.mark.parametrize("text, problem", [
     ("0 0 0\n1 0 0\n0 1 zero\n", "line 3: expected x y z"),
     ("0 0 0\n1 0 nan\n", "line 2: a coordinate is not finite"),

@@ -16,6 +16,7 @@
 #include "gisym/mesh_transfer.h"
 #include "gisym/orientation_features.h"
 #include "gisym/parallel.h"
+#include "gisym/point_cloud_laplacian.h"
 #include "gisym/point_cloud_surface.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/simplify_mesh.h"
@@ -116,10 +117,19 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
   Eigen::MatrixXi F_all = F_in;
   report.point_cloud = o.as_points || F_in.rows() == 0;
   if (report.point_cloud) {
-    point_cloud_surface(path, V_in, o.cloud, F_all);
+    // A cloud of more points than solve_vertices gets its surface over an even subsample of
+    // them, the others mapping as their nearest point on it: its Laplacians are then made from
+    // its points (cloud_laplacian_neighbors), not from a simplification's triangles.
+    std::vector<int> sampled;
+    if (o.solve_vertices > 0) sampled = grid_subsample(V_in, o.solve_vertices);
+    else for (Eigen::Index i = 0; i < V_in.rows(); ++i) sampled.push_back(static_cast<int>(i));
+    Eigen::MatrixXi F_sampled;
+    point_cloud_surface(path, V_in(sampled, Eigen::all), o.cloud, F_sampled);
+    F_all = F_sampled.unaryExpr([&](int v) { return sampled[static_cast<size_t>(v)]; });
+    report.cloud_sampled = static_cast<int>(sampled.size());
     report.surface_faces = static_cast<int>(F_all.rows());
-    progress("surface: " + std::to_string(F_all.rows()) + " triangles over " + std::to_string(V_in.rows()) +
-             " points (advancing front)");
+    progress("surface: " + std::to_string(F_all.rows()) + " triangles over " + std::to_string(sampled.size()) + " of " +
+             std::to_string(V_in.rows()) + " points (advancing front)");
     timer.done("surface");
   }
   Eigen::VectorXi labels;
@@ -216,19 +226,34 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
   const auto timed = [&](size_t stage, const auto& compute) {
     const auto start = std::chrono::steady_clock::now();
     compute();
-    stage_times[stage].second = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stage_times[stage].second += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
+  // A cloud's cotangent Laplacian and areas from its points' fans, the Belkin-Sun-Wang kernel's
+  // width from their spacing.
+  const bool cloud_laplacian = report.point_cloud && !simplified && o.cloud_laplacian_neighbors > 0;
+  report.cloud_laplacian = cloud_laplacian;
+  Eigen::SparseMatrix<double> cloud_K;
+  Eigen::MatrixXi cloud_fans;  // the Belkin-Sun-Wang kernel's neighbourhoods follow their edges
+  double cloud_edge = 0;
+  if (cloud_laplacian) {
+    timed(0, [&] { point_cloud_laplacian(V, o.cloud_laplacian_neighbors, cloud_K, A, cloud_edge, &cloud_fans); });
+    if (!belkin) K = cloud_K;
+  }
   parallel_for(cotan_refinement ? 2 : 1, 1, [&](long begin, long end) {
     for (long task = begin; task < end; ++task) {
       if (task == 0)
         timed(0, [&] {
-          if (belkin)
+          if (belkin && cloud_laplacian)
+            belkin_laplacian(V, cloud_fans, A, o.belkin_hs * cloud_edge, o.belkin_rho, o.belkin_geodesic, K);
+          else if (belkin)
             belkin_laplacian(V, F, o.belkin_hs, o.belkin_rho, o.belkin_geodesic, K, A);
-          else
+          else if (!cloud_laplacian)
             cotan_laplacian(V, F, K, A);
         });
       else
-        timed(1, [&] { cotan = cotan_spectrum(V, F, cotan_count, o.shift); });
+        timed(1, [&] {
+          cotan = cloud_laplacian ? cotan_spectrum(cloud_K, A, cotan_count, o.shift) : cotan_spectrum(V, F, cotan_count, o.shift);
+        });
     }
   });
   if (!cotan_refinement) stage_times.pop_back();

@@ -85,7 +85,11 @@ std::vector<std::vector<std::pair<int, double>>> belkin_neighbours(const Eigen::
 void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho, bool geodesic,
                       Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A) {
   A = vertex_areas(V, F);
-  const double h = belkin_kernel_width(V, F, hs);
+  belkin_laplacian(V, F, A, belkin_kernel_width(V, F, hs), rho, geodesic, K);
+}
+
+void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXd& A, double h, double rho,
+                      bool geodesic, Eigen::SparseMatrix<double>& K) {
   const double scale = 4.0 / (M_PI * h * h * h * h);
 
   // Row i's search alone decides the pairs (i, j > i). The rows' upper triangles go into blocks

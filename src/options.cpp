@@ -146,6 +146,9 @@ const std::vector<OptionSpec>& detect_option_specs() {
       GISYM_REAL("cloud-outlier-ratio", cloud.outlier_ratio, 0, 1e6,
                  "a cloud's point whose isolation exceeds its neighbours' median this many times is left out of "
                  "its surface (it maps as its nearest point; 0: none)"),
+      GISYM_INT("cloud-laplacian-neighbors", cloud_laplacian_neighbors, 0, 1000,
+                 "a point cloud's Laplacians from local Delaunay fans of each point and this many nearest points, not "
+                 "from its surface's triangles (0: from the triangles)"),
       common(GISYM_FLAG("largest-component", largest_component,
                  "process the largest connected component; other vertices map to themselves")),
       common(GISYM_REAL("stray-area", stray_area, 0, 0.5,

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "gisym/error.h"
@@ -69,6 +71,48 @@ void point_cloud_surface(const std::string& file, const Eigen::MatrixXd& P, cons
   F.resize(static_cast<Eigen::Index>(facets.size()), 3);
   for (size_t f = 0; f < facets.size(); ++f)
     for (int c = 0; c < 3; ++c) F(static_cast<Eigen::Index>(f), c) = kept[facets[f][static_cast<size_t>(c)]];
+}
+
+std::vector<int> grid_subsample(const Eigen::MatrixXd& P, int count) {
+  const Eigen::Index n = P.rows();
+  std::vector<int> all(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) all[static_cast<size_t>(i)] = static_cast<int>(i);
+  if (n <= count || count < 1) return all;
+  const Eigen::RowVector3d low = P.colwise().minCoeff();
+  const double extent = (P.colwise().maxCoeff() - low).maxCoeff();
+  // The cell of each point at cell size c, and the point kept in each occupied cell.
+  const auto cells = [&](double c, std::unordered_map<std::uint64_t, int>* kept) {
+    std::unordered_map<std::uint64_t, int> occupied;
+    occupied.reserve(static_cast<size_t>(count) * 2);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::RowVector3d at = (P.row(i) - low) / c;
+      const Eigen::Array<double, 1, 3> cell = at.array().floor();
+      const std::uint64_t key = (static_cast<std::uint64_t>(cell[0]) << 42) | (static_cast<std::uint64_t>(cell[1]) << 21) |
+                                static_cast<std::uint64_t>(cell[2]);
+      const auto [slot, fresh] = occupied.emplace(key, static_cast<int>(i));
+      if (kept && !fresh) {
+        const double mine = (at.array() - cell - 0.5).matrix().squaredNorm();
+        const Eigen::RowVector3d other = (P.row(slot->second) - low) / c;
+        if (mine < (other.array() - cell - 0.5).matrix().squaredNorm()) slot->second = static_cast<int>(i);
+      }
+    }
+    const size_t size = occupied.size();
+    if (kept) *kept = std::move(occupied);
+    return size;
+  };
+  // Bisection on the cell size between one cell (1 occupied) and cells 2^20 to a side (2^21 per
+  // axis fits the key).
+  double coarse = extent, fine = extent / (1 << 20);
+  for (int step = 0; step < 40 && coarse / fine > 1 + 1e-6; ++step) {
+    const double middle = std::sqrt(coarse * fine);
+    (cells(middle, nullptr) <= static_cast<size_t>(count) ? coarse : fine) = middle;
+  }
+  std::unordered_map<std::uint64_t, int> kept;
+  cells(coarse, &kept);
+  std::vector<int> out;
+  for (const auto& [key, i] : kept) out.push_back(i);
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 Eigen::VectorXi nearest_kept_points(const VertexView& P, const std::vector<char>& kept) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "eigenpairs.h"
@@ -154,8 +155,16 @@ void refine_spectrum(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd
 }
 
 CotanSpectrum cotan_spectrum(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int count, double shift) {
+  Eigen::SparseMatrix<double> K;
+  Eigen::VectorXd A;
+  cotan_laplacian(V, F, K, A);
+  return cotan_spectrum(std::move(K), std::move(A), count, shift);
+}
+
+CotanSpectrum cotan_spectrum(Eigen::SparseMatrix<double> K, Eigen::VectorXd A, int count, double shift) {
   CotanSpectrum c;
-  cotan_laplacian(V, F, c.K, c.A);
+  c.K = std::move(K);
+  c.A = std::move(A);
   laplace_spectrum(c.K, c.A, count, shift, c.values, c.vectors);
   return c;
 }

@@ -183,7 +183,13 @@ std::vector<std::string> notes(const DetectReport& r, const DetectOptions& optio
   if (r.mesh.degenerate_faces > 0) out.push_back(std::to_string(r.mesh.degenerate_faces) + " degenerate (zero-area) faces were dropped");
   if (r.point_cloud)
     out.push_back("a point cloud of " + std::to_string(r.mesh.vertices) + " points: a surface of " +
-                  std::to_string(r.surface_faces) + " triangles was reconstructed over them (advancing front)" +
+                  std::to_string(r.surface_faces) + " triangles was reconstructed over " +
+                  (r.cloud_sampled < r.mesh.vertices ? "an even subsample of " + std::to_string(r.cloud_sampled) + " of them"
+                                                     : std::string("them")) +
+                  " (advancing front)" +
+                  (r.cloud_laplacian ? ", its Laplacians made from local Delaunay fans of each point and its " +
+                                           std::to_string(options.cloud_laplacian_neighbors) + " nearest points"
+                                     : "") +
                   (r.nearest_mapped > 0 ? "; the " + std::to_string(r.nearest_mapped) +
                                               " points off the surface processed map as their nearest point on it"
                                         : ""));
@@ -231,7 +237,8 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
     << ", \"used_vertices\": " << r.used_vertices << ", \"used_largest_component\": " << boolean(r.used_largest_component)
     << ", \"stray_components\": " << r.stray_components << ", \"stray_area_share\": " << num(r.stray_area_share)
     << ", \"solved_vertices\": " << r.solved_vertices << ", \"point_cloud\": " << boolean(r.point_cloud)
-    << ", \"surface_faces\": " << r.surface_faces << ", \"nearest_mapped\": " << r.nearest_mapped << "},\n";
+    << ", \"cloud_sampled\": " << r.cloud_sampled << ", \"surface_faces\": " << r.surface_faces << ", \"nearest_mapped\": " << r.nearest_mapped
+    << ", \"cloud_laplacian\": " << boolean(r.cloud_laplacian) << "},\n";
   j << "  \"options\": {";
   bool first = true;
   for (const auto& spec : detect_option_specs()) {

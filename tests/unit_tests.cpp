@@ -27,6 +27,7 @@
 #include "gisym/orientation_features.h"
 #include "gisym/pair_rotation.h"
 #include "gisym/parallel.h"
+#include "gisym/point_cloud_laplacian.h"
 #include "gisym/point_cloud_surface.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/sign_sequence.h"
@@ -625,6 +626,33 @@ void test_point_cloud_surface() {
         "point cloud surface: none over flat points (" + refused + ")");
 }
 
+// The point-cloud Laplacian on a unit sphere's vertices moved off it by noise (0.3 point spacings
+// in every coordinate, deterministic): its area and first eigenvalues stay near the sphere's
+// (4 pi; 2, x3: measured 3% and 4% off, asserted within 6% and 8%), where the noisy points' own
+// triangles grow in area (measured 35% over, asserted over 20%).
+void test_noisy_cloud_laplacian() {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  icosphere(4, V, F);  // 2562 vertices, spacing about 0.076
+  const double spacing = gisym::belkin_kernel_width(V, F, 1.0);  // the mean edge length
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    for (int c = 0; c < 3; ++c) V(i, c) += 0.3 * spacing * std::sin(12.9898 * static_cast<double>(3 * i + c) + 78.233) * std::sqrt(3.0);
+  Eigen::SparseMatrix<double> K;
+  Eigen::VectorXd A, evals;
+  Eigen::MatrixXd evecs;
+  double mean_edge = 0;
+  gisym::point_cloud_laplacian(V, 12, K, A, mean_edge);
+  gisym::laplace_spectrum(K, A, 4, -1e-2, evals, evecs);
+  double worst = 0;
+  for (int k = 1; k < 4; ++k) worst = std::max(worst, std::abs(evals[k] - 2) / 2);
+  const double area_error = std::abs(A.sum() / (4 * M_PI) - 1), mesh_area_error = gisym::surface_area(V, F) / (4 * M_PI) - 1;
+  const double asymmetry = (Eigen::SparseMatrix<double>(K.transpose()) - K).norm();
+  check(area_error < 0.06 && worst < 0.08 && asymmetry < 1e-12 && mesh_area_error > 0.2 && std::abs(mean_edge / spacing - 1) < 0.2,
+        "noisy point-cloud Laplacian: area within " + std::to_string(area_error) + " of 4 pi (its triangles': " +
+            std::to_string(mesh_area_error) + " over), eigenvalues 2 (x3) within " + std::to_string(worst) +
+            ", mean edge " + std::to_string(mean_edge / spacing) + " spacings");
+}
+
 void test_parallel() {
   const gisym::ThreadLimit three(3);
   std::vector<int> visits(1000, 0);
@@ -688,6 +716,25 @@ int main() {
         gisym::belkin_laplacian(V, F, 2.0, 3.0, true, K, A);
       },
       0.05);
+  // A cloud of the sphere's vertices, its triangles ignored: the Laplacians of its local fans.
+  test_sphere_spectrum(
+      "point-cloud cotan",
+      [](const Eigen::MatrixXd& V, const Eigen::MatrixXi&, Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A) {
+        double spacing = 0;
+        gisym::point_cloud_laplacian(V, 12, K, A, spacing);
+      },
+      0.02);
+  test_sphere_spectrum(
+      "point-cloud belkin",
+      [](const Eigen::MatrixXd& V, const Eigen::MatrixXi&, Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A) {
+        Eigen::SparseMatrix<double> cotan;
+        Eigen::MatrixXi fans;
+        double spacing = 0;
+        gisym::point_cloud_laplacian(V, 12, cotan, A, spacing, &fans);
+        gisym::belkin_laplacian(V, fans, A, 2.0 * spacing, 3.0, true, K);
+      },
+      0.05);
+  test_noisy_cloud_laplacian();
   test_belkin_spectrum();
   test_correspondence_search();
   test_map_projection();

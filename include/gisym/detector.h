@@ -50,8 +50,9 @@ struct DetectOptions {
   // Signature coordinates whose eigenfunctions mix, rotated pairwise (pair_rotation.h; docs/method.md, "Defaults").
   PairRotationOptions pair_rotation;
   // Meshes of more vertices are solved on a simplification to about this many and the maps
-  // carried back to every vertex (docs/method.md, "Large meshes"); 0: never. At least
-  // least_vertices().
+  // carried back to every vertex (docs/method.md, "Large meshes"); a point cloud of more points,
+  // on an even subsample of them (grid_subsample()), the others mapping as their nearest one;
+  // 0: never. At least least_vertices().
   int solve_vertices = 10000;
   // Detection searches and refines among at most this many (evenly strided) vertices.
   int search_points = 10000;
@@ -67,6 +68,10 @@ struct DetectOptions {
   // largest_component). Input without faces (.xyz, .pts, a PLY of vertices) is one anyway.
   bool as_points = false;
   PointCloudSurfaceOptions cloud;  // how a cloud's surface is made
+  // A cloud's Laplacians (both kinds, and the areas) from local Delaunay fans of each point and
+  // this many nearest points (point_cloud_laplacian.h), not from its surface's triangles; 0: from
+  // the triangles.
+  int cloud_laplacian_neighbors = 12;
   // Process the largest connected component (by area), the other vertices mapping to
   // themselves; else such a mesh is refused ...
   bool largest_component = false;
@@ -119,8 +124,10 @@ struct DetectReport {
   ReadInfo read;
   MeshInfo mesh;
   bool point_cloud = false;         // the input was a point cloud (no faces, or DetectOptions::as_points)
-  int surface_faces = 0;            // ... the triangles reconstructed over its points
+  int cloud_sampled = 0;            // ... its points the surface was made over (all, or an even subsample: solve_vertices)
+  int surface_faces = 0;            // ... the triangles reconstructed over them
   int nearest_mapped = 0;           // ... its points outside the processed component: each maps as its nearest one in it
+  bool cloud_laplacian = false;     // ... its Laplacians made from its points' fans (DetectOptions::cloud_laplacian_neighbors)
   int used_vertices = 0;            // vertices in the processed component
   int solved_vertices = 0;          // ... and in the mesh solved on: its simplification (solve_vertices), or itself
   bool used_largest_component = false;

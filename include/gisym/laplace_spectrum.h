@@ -44,6 +44,8 @@ struct CotanSpectrum {
   Eigen::MatrixXd vectors;
 };
 CotanSpectrum cotan_spectrum(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int count, double shift);
+// The same from a cotangent K and areas A already made (a point cloud's: point_cloud_laplacian()).
+CotanSpectrum cotan_spectrum(Eigen::SparseMatrix<double> K, Eigen::VectorXd A, int count, double shift);
 
 // The smallest eigenpairs of a Belkin-Sun-Wang K (from belkin_laplacian(V, F, hs, ...), areas A)
 // without factoring it: refine_spectrum() from `count` + 5 cotangent eigenvectors, preconditioned

@@ -24,6 +24,10 @@ Eigen::VectorXd vertex_areas(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F)
 void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs, double rho, bool geodesic,
                       Eigen::SparseMatrix<double>& K, Eigen::VectorXd& A);
 
+// The same with the areas A (#V) and the kernel width h given (a point cloud's: point_cloud_laplacian()).
+void belkin_laplacian(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXd& A, double h, double rho,
+                      bool geodesic, Eigen::SparseMatrix<double>& K);
+
 // The kernel width h of belkin_laplacian(): hs times the mean edge length of F on V.
 double belkin_kernel_width(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, double hs);
 
