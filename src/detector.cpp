@@ -233,10 +233,15 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
   const bool cloud_laplacian = report.point_cloud && !simplified && o.cloud_laplacian_neighbors > 0;
   report.cloud_laplacian = cloud_laplacian;
   Eigen::SparseMatrix<double> cloud_K;
-  Eigen::MatrixXi cloud_fans;  // the Belkin-Sun-Wang kernel's neighbourhoods follow their edges
+  Eigen::MatrixXi cloud_fans;  // the Belkin-Sun-Wang kernel's neighbourhoods follow their edges and the surface's
   double cloud_edge = 0;
   if (cloud_laplacian) {
-    timed(0, [&] { point_cloud_laplacian(V, o.cloud_laplacian_neighbors, cloud_K, A, cloud_edge, &cloud_fans); });
+    timed(0, [&] {
+      Eigen::MatrixXi fans;
+      point_cloud_laplacian(V, o.cloud_laplacian_neighbors, cloud_K, A, cloud_edge, &fans);
+      cloud_fans.resize(fans.rows() + F.rows(), 3);
+      cloud_fans << fans, F;
+    });
     if (!belkin) K = cloud_K;
   }
   parallel_for(cotan_refinement ? 2 : 1, 1, [&](long begin, long end) {
