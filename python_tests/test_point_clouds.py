@@ -162,6 +162,44 @@ def test_large_cloud_is_solved_on_an_even_subsample(tmp_path, body):
     assert within(T, tmp_path) >= WITHIN
 
 
+def test_eval_on_the_surface_a_cloud_was_sampled_from(tmp_path, body):
+    """gisym eval CLOUD MAP --truth PAIRS --surface MESH: the cloud's map and pairs (in its own
+    order) measured on MESH's geodesics, each point by its nearest vertex: a noisy cloud's map
+    scores as it does carried to the mesh by hand (within 3 points: the noise, 0.35 spacings,
+    moves a few points nearer another vertex), and the same shuffled scores the same exactly."""
+    V, F = body
+    P, origin, _ = make_cloud(V, F, "noise0.5", seed=5)  # point k stands for vertex k
+    assert np.array_equal(origin, np.arange(len(V)))
+    write_xyz(tmp_path / "noisy.xyz", P)
+    out, _ = detect(tmp_path, tmp_path / "noisy.xyz")
+    _, T = read_symmetry_file(out / "symmetry-0.txt")
+    by_hand = within(T, tmp_path)  # the map as a map of the mesh's vertices
+
+    def on_surface(cloud, map_file, truth):
+        res = run_gisym(["eval", cloud, map_file, "--truth", truth, "--surface", BODY, "--json", "--max-pairs", "500"],
+                        timeout=300)
+        assert res.returncode == 0, res.stderr
+        e = json.loads(res.stdout)
+        assert e["cloud"] == str(cloud) and e["mesh"]["path"] == str(BODY) and e["mesh"]["vertices"] == len(V), e
+        assert e["point_cloud"] is True
+        return e["maps"][0]["errors"]["within"]["0.05"]
+
+    measured = on_surface(tmp_path / "noisy.xyz", out / "symmetry-0.txt", TRUTH)
+    assert by_hand >= WITHIN and abs(measured - by_hand) <= 0.03, (measured, by_hand)
+    order = np.random.default_rng(6).permutation(len(V))  # point k of the file is point order[k]
+    rank = np.argsort(order)
+    write_xyz(tmp_path / "shuffled.xyz", P[order])
+    np.savetxt(tmp_path / "shuffled_map.txt", rank[T[order]], fmt="%d")
+    pairs = np.loadtxt(TRUTH, dtype=int, comments="#")
+    np.savetxt(tmp_path / "shuffled_truth.txt", rank[pairs], fmt="%d")
+    assert on_surface(tmp_path / "shuffled.xyz", tmp_path / "shuffled_map.txt", tmp_path / "shuffled_truth.txt") == measured
+    gisym = pytest.importorskip("gisym", reason="the Python package is not installed (scripts/setup)")
+    e = gisym.evaluate(P, T, TRUTH, max_pairs=500, surface=str(BODY))  # the Python module, the same
+    assert e["maps"][0]["errors"]["within"]["0.05"] == measured and e["mesh"]["path"] == str(BODY), e
+    bad = run_gisym(["eval", tmp_path / "noisy.xyz", out, "--truth", TRUTH, "--surface", tmp_path / "noisy.xyz"], timeout=60)
+    assert bad.returncode == 3 and "--surface needs a mesh" in bad.stderr, bad.stderr
+
+
 @pytest.mark.parametrize("text, problem", [
     ("0 0 0\n1 0 0\n0 1 zero\n", "line 3: expected x y z"),
     ("0 0 0\n1 0 nan\n", "line 2: a coordinate is not finite"),

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "gisym/error.h"
+#include "gisym/nearest_neighbors.h"
 #include "gisym/point_cloud_surface.h"
 #include "gisym/read_mesh.h"
 #include "gisym/symmetry_detection.h"
@@ -121,46 +122,13 @@ ErrorSummary summarize_errors(const Eigen::VectorXd& errors) {
   return s;
 }
 
-Evaluation evaluate_maps(const std::string& mesh_path, const std::vector<std::string>& map_paths,
-                         const std::string& truth_path, int max_pairs) {
-  Eigen::MatrixXd V;
-  Eigen::MatrixXi F;
-  read_mesh(mesh_path, V, F);
-  const int n = static_cast<int>(V.rows());
-  const Eigen::MatrixXi pairs = read_vertex_pairs(truth_path, n);
-  std::vector<Eigen::VectorXi> maps;
-  for (const auto& path : map_paths) maps.push_back(read_vertex_map(path, n));
-  return evaluate_maps(mesh_path, V, F, maps, map_paths, truth_path, pairs, max_pairs);
-}
+namespace {
 
-Evaluation evaluate_maps(const std::string& mesh_path, const Eigen::MatrixXd& V, Eigen::MatrixXi F,
-                         std::vector<Eigen::VectorXi> maps, const std::vector<std::string>& map_names,
-                         const std::string& truth_name, const Eigen::MatrixXi& all_pairs, int max_pairs) {
-  Evaluation e;
-  e.mesh_path = mesh_path, e.truth_path = truth_name, e.map_paths = map_names;
-  e.point_cloud = F.rows() == 0;  // geodesics on the surface gisym detect reconstructs by default
-  if (e.point_cloud) point_cloud_surface(mesh_path, V, PointCloudSurfaceOptions(), F);
-  Eigen::VectorXi labels;  // connected_components(): -1 on points no face uses
-  validate_mesh(mesh_path, V, F, e.mesh, &labels);
-  const int n = e.mesh.vertices;
-  if (maps.size() != map_names.size()) throw std::invalid_argument("evaluate_maps: a name for every map");
-  for (size_t m = 0; m < maps.size(); ++m)
-    if (maps[m].size() != n || (n > 0 && (maps[m].minCoeff() < 0 || maps[m].maxCoeff() >= n)))
-      throw input_error(map_names[m], "not a map of the mesh's " + std::to_string(n) + " vertices");
-  if (all_pairs.rows() == 0 || all_pairs.cols() != 2 || all_pairs.minCoeff() < 0 || all_pairs.maxCoeff() >= n)
-    throw input_error(truth_name, "not pairs (i, j) of the mesh's vertices");
-  e.truth_pairs = static_cast<int>(all_pairs.rows());
-  const std::vector<int> sample = sample_vertices(e.truth_pairs, max_pairs > 0 ? max_pairs : e.truth_pairs);
-  Eigen::MatrixXi pairs = all_pairs(sample, Eigen::all);
-  maps.push_back(Eigen::VectorXi::LinSpaced(n, 0, n - 1));  // the identity, last
-  if (e.point_cloud) {  // images and targets off the surface measured from their nearest point on it
-    std::vector<char> on_surface(static_cast<size_t>(n));
-    for (int v = 0; v < n; ++v) on_surface[static_cast<size_t>(v)] = labels[v] >= 0;
-    const Eigen::VectorXi proxy = nearest_kept_points(V, on_surface);
-    for (Eigen::VectorXi& map : maps) map = proxy(map).eval();
-    pairs.col(1) = proxy(pairs.col(1)).eval();
-  }
-
+// The errors of `maps` (their images: vertices of V, the identity last) on `pairs` (i: a
+// position in the maps, j: a vertex of V), on the geodesics of V, F scaled by sqrt(e.mesh.area),
+// and their summaries into e.
+void measure(Evaluation& e, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<Eigen::VectorXi>& maps,
+             const Eigen::MatrixXi& pairs) {
   const auto start = std::chrono::steady_clock::now();
   HeatGeodesics geodesics(V, F);
   const std::vector<Eigen::VectorXd> errors = pair_errors(geodesics, maps, pairs, std::sqrt(e.mesh.area));
@@ -179,6 +147,80 @@ Evaluation evaluate_maps(const std::string& mesh_path, const Eigen::MatrixXd& V,
     if (std::make_tuple(a.infinite, a.finite_mean, a.median) < std::make_tuple(b.infinite, b.finite_mean, b.median))
       e.best = static_cast<int>(m);
   }
+}
+
+// Checks the maps and pairs of n points, and returns the pairs evaluated (at most max_pairs, evenly
+// strided); the identity is appended to maps.
+Eigen::MatrixXi checked_pairs(Evaluation& e, int n, std::vector<Eigen::VectorXi>& maps, const std::vector<std::string>& map_names,
+                              const std::string& truth_name, const Eigen::MatrixXi& all_pairs, int max_pairs) {
+  if (maps.size() != map_names.size()) throw std::invalid_argument("evaluate_maps: a name for every map");
+  for (size_t m = 0; m < maps.size(); ++m)
+    if (maps[m].size() != n || (n > 0 && (maps[m].minCoeff() < 0 || maps[m].maxCoeff() >= n)))
+      throw input_error(map_names[m], "not a map of the mesh's " + std::to_string(n) + " vertices");
+  if (all_pairs.rows() == 0 || all_pairs.cols() != 2 || all_pairs.minCoeff() < 0 || all_pairs.maxCoeff() >= n)
+    throw input_error(truth_name, "not pairs (i, j) of the mesh's vertices");
+  e.truth_pairs = static_cast<int>(all_pairs.rows());
+  const std::vector<int> sample = sample_vertices(e.truth_pairs, max_pairs > 0 ? max_pairs : e.truth_pairs);
+  maps.push_back(Eigen::VectorXi::LinSpaced(n, 0, n - 1));  // the identity, last
+  return all_pairs(sample, Eigen::all);
+}
+
+}  // namespace
+
+Evaluation evaluate_maps(const std::string& mesh_path, const std::vector<std::string>& map_paths,
+                         const std::string& truth_path, int max_pairs, const std::string& surface_path) {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  read_mesh(mesh_path, V, F);
+  const int n = static_cast<int>(V.rows());
+  const Eigen::MatrixXi pairs = read_vertex_pairs(truth_path, n);
+  std::vector<Eigen::VectorXi> maps;
+  for (const auto& path : map_paths) maps.push_back(read_vertex_map(path, n));
+  if (surface_path.empty()) return evaluate_maps(mesh_path, V, F, maps, map_paths, truth_path, pairs, max_pairs);
+  Eigen::MatrixXd Vs;
+  Eigen::MatrixXi Fs;
+  read_mesh(surface_path, Vs, Fs);
+  return evaluate_maps_on_surface(mesh_path, V, maps, map_paths, truth_path, pairs, max_pairs, surface_path, Vs, Fs);
+}
+
+Evaluation evaluate_maps_on_surface(const std::string& cloud_name, const Eigen::MatrixXd& P, std::vector<Eigen::VectorXi> maps,
+                                    const std::vector<std::string>& map_names, const std::string& truth_name,
+                                    const Eigen::MatrixXi& all_pairs, int max_pairs, const std::string& surface_name,
+                                    const Eigen::MatrixXd& Vs, Eigen::MatrixXi Fs) {
+  Evaluation e;
+  e.mesh_path = surface_name, e.truth_path = truth_name, e.map_paths = map_names, e.cloud_path = cloud_name;
+  e.point_cloud = true;
+  if (Fs.rows() == 0) throw input_error(surface_name, "has no faces: --surface needs a mesh");
+  validate_mesh(surface_name, Vs, Fs, e.mesh);
+  Eigen::MatrixXi pairs = checked_pairs(e, static_cast<int>(P.rows()), maps, map_names, truth_name, all_pairs, max_pairs);
+  Eigen::VectorXi nearest;
+  Eigen::VectorXd squared_distance;
+  NearestNeighbors(RowMatrix(Vs)).nearest(RowMatrix(P), nearest, squared_distance);
+  for (Eigen::VectorXi& map : maps) map = nearest(map).eval();
+  pairs.col(1) = nearest(pairs.col(1)).eval();
+  measure(e, Vs, Fs, maps, pairs);
+  return e;
+}
+
+Evaluation evaluate_maps(const std::string& mesh_path, const Eigen::MatrixXd& V, Eigen::MatrixXi F,
+                         std::vector<Eigen::VectorXi> maps, const std::vector<std::string>& map_names,
+                         const std::string& truth_name, const Eigen::MatrixXi& all_pairs, int max_pairs) {
+  Evaluation e;
+  e.mesh_path = mesh_path, e.truth_path = truth_name, e.map_paths = map_names;
+  e.point_cloud = F.rows() == 0;  // geodesics on the surface gisym detect reconstructs by default
+  if (e.point_cloud) point_cloud_surface(mesh_path, V, PointCloudSurfaceOptions(), F);
+  Eigen::VectorXi labels;  // connected_components(): -1 on points no face uses
+  validate_mesh(mesh_path, V, F, e.mesh, &labels);
+  const int n = e.mesh.vertices;
+  Eigen::MatrixXi pairs = checked_pairs(e, n, maps, map_names, truth_name, all_pairs, max_pairs);
+  if (e.point_cloud) {  // images and targets off the surface measured from their nearest point on it
+    std::vector<char> on_surface(static_cast<size_t>(n));
+    for (int v = 0; v < n; ++v) on_surface[static_cast<size_t>(v)] = labels[v] >= 0;
+    const Eigen::VectorXi proxy = nearest_kept_points(V, on_surface);
+    for (Eigen::VectorXi& map : maps) map = proxy(map).eval();
+    pairs.col(1) = proxy(pairs.col(1)).eval();
+  }
+  measure(e, V, F, maps, pairs);
   return e;
 }
 

@@ -313,6 +313,7 @@ std::string evaluation_json(const Evaluation& e) {
   j << "  \"best\": " << quote(e.map_paths[static_cast<size_t>(e.best)]) << ",\n";
   j << "  \"geodesic_vertices\": " << e.geodesic_vertices << ",\n";
   j << "  \"point_cloud\": " << boolean(e.point_cloud) << ",\n";
+  j << "  \"cloud\": " << (e.cloud_path.empty() ? std::string("null") : quote(e.cloud_path)) << ",\n";
   j << "  \"seconds\": " << num(e.seconds) << "\n}\n";
   return j.str();
 }

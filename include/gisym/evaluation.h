@@ -57,6 +57,8 @@ struct Evaluation {
                                               // vertices (HeatGeodesics::simplified_vertices())
   bool point_cloud = false;                   // no faces: geodesics on the surface reconstructed over the
                                               // points (point_cloud_surface.h), points off it by their nearest
+  std::string cloud_path;                     // with a surface: the points (a cloud sampled from mesh_path,
+                                              // the surface) whose maps are measured, each by its nearest vertex
 };
 
 // The pairs evaluate_maps() measures by default (`gisym eval --max-pairs`): one heat solve each,
@@ -65,9 +67,11 @@ constexpr int kDefaultMaxPairs = 2000;
 
 // Reads the mesh or point cloud (read_mesh, validate_mesh; several components allowed), the pairs and every map,
 // then measures them on at most `max_pairs` pairs (an evenly strided sample of the file's pairs;
-// 0: all). The time grows with the distinct j: one heat solve each. Throws gisym::Error.
+// 0: all). The time grows with the distinct j: one heat solve each. With `surface_path`, the
+// geodesics are that mesh's, each point of `mesh_path` (its faces ignored) standing for its
+// nearest vertex of it: for a cloud sampled from a mesh. Throws gisym::Error.
 Evaluation evaluate_maps(const std::string& mesh_path, const std::vector<std::string>& map_paths,
-                         const std::string& truth_path, int max_pairs);
+                         const std::string& truth_path, int max_pairs, const std::string& surface_path = "");
 // The same on a mesh, maps and pairs in memory (the Python module's gisym.evaluate): V, F as
 // read_mesh() gives them, maps[m] the images of the #V vertices (named map_names[m] in errors and
 // in Evaluation::map_paths), all_pairs #P x 2. Throws gisym::Error (Input) naming the mesh, a
@@ -75,5 +79,12 @@ Evaluation evaluate_maps(const std::string& mesh_path, const std::vector<std::st
 Evaluation evaluate_maps(const std::string& mesh_path, const Eigen::MatrixXd& V, Eigen::MatrixXi F,
                          std::vector<Eigen::VectorXi> maps, const std::vector<std::string>& map_names,
                          const std::string& truth_name, const Eigen::MatrixXi& all_pairs, int max_pairs);
+// The same for the maps and pairs of a cloud's points P (#P x 3; maps[m] their images, pairs of
+// them) measured on the geodesics of a mesh Vs, Fs it was sampled from, each point, image and
+// true image by its nearest vertex (gisym eval --surface; Evaluation::cloud_path = cloud_name).
+Evaluation evaluate_maps_on_surface(const std::string& cloud_name, const Eigen::MatrixXd& P, std::vector<Eigen::VectorXi> maps,
+                                    const std::vector<std::string>& map_names, const std::string& truth_name,
+                                    const Eigen::MatrixXi& all_pairs, int max_pairs, const std::string& surface_name,
+                                    const Eigen::MatrixXd& Vs, Eigen::MatrixXi Fs);
 
 }  // namespace gisym

@@ -299,12 +299,14 @@ def spectrum(K: Any, M: Any, k: int, shift: float | None = None) -> tuple[np.nda
     return _core.spectrum(K, A, int(k), float(shift))
 
 
-def evaluate(mesh: MeshLike, maps: Any, truth: Any, max_pairs: int | None = None) -> dict:
+def evaluate(mesh: MeshLike, maps: Any, truth: Any, max_pairs: int | None = None, surface: MeshLike | None = None) -> dict:
     """What `gisym eval --json` reports: the geodesic error (CGAL heat method, in units of
     sqrt(area)) of each map against the ground-truth pairs (i, j: j the true image of i), and
     the identity's. mesh as for detect; maps: a Symmetry, an array of n images, a
     symmetry-<k>.txt path, or a list of these; truth: a (P, 2) array or a path of 'i j' lines.
-    max_pairs: at most that many pairs, evenly strided (0: all; default gisym eval's)."""
+    max_pairs: at most that many pairs, evenly strided (0: all; default gisym eval's).
+    surface: for a cloud sampled from a mesh (as for detect), that mesh's geodesics, each point by
+    its nearest vertex (`gisym eval --surface`)."""
     name, V, F = _arrays_of(mesh)
     n = V.shape[0]
     if isinstance(maps, (Symmetry, str, os.PathLike, np.ndarray)):
@@ -331,6 +333,10 @@ def evaluate(mesh: MeshLike, maps: Any, truth: Any, max_pairs: int | None = None
     pairs = np.ascontiguousarray(pairs, dtype=np.int32)
     if max_pairs is None:
         max_pairs = _core.default_max_pairs
+    if surface is not None:
+        surface_name, Vs, Fs = _arrays_of(surface)
+        return json.loads(_core.evaluate_on_surface(name, V, arrays, names, truth_name, pairs, int(max_pairs),
+                                                    surface_name, Vs, Fs))
     return json.loads(_core.evaluate(name, V, F, arrays, names, truth_name, pairs, int(max_pairs)))
 
 

@@ -32,7 +32,7 @@ void print_help(bool all) {
   std::cout << "gisym " << GISYM_VERSION << ": global intrinsic symmetries of a surface mesh\n\n"
             << "usage: gisym detect MESH [-o DIR] [options]\n"
             << "       gisym detect MESH MESH... | --list FILE [-o DIR] [options]   (batch)\n"
-            << "       gisym eval MESH MAP... --truth PAIRS [--max-pairs N] [--json]\n"
+            << "       gisym eval MESH MAP... --truth PAIRS [--surface SURFACE] [--max-pairs N] [--json]\n"
             << "       gisym --help | --help-all | --version\n\n"
             << "detect: finds the intrinsic symmetries of MESH (OFF, PLY, OBJ, STL) and writes, into DIR\n"
             << "(default: <mesh stem>.gisym/ in the current directory), symmetry-<k>.txt (k = 0 the best;\n"
@@ -42,7 +42,9 @@ void print_help(bool all) {
             << "eval: geodesic error of each MAP (a symmetry-<k>.txt, or a directory: each of its maps) against\n"
             << "the ground-truth pairs 'i j' of PAIRS, in units of sqrt(area): mean, median, shares of pairs\n"
             << "within 0.025, 0.05, 0.10, 0.25, and the same for the identity map. --max-pairs N: at most N\n"
-            << "pairs, evenly strided (0: all) [" << gisym::kDefaultMaxPairs << "]; --json: print JSON instead.\n\n"
+            << "pairs, evenly strided (0: all) [" << gisym::kDefaultMaxPairs << "]; --json: print JSON instead;\n"
+            << "--surface SURFACE: MESH is a point cloud sampled from the mesh SURFACE; geodesics on SURFACE,\n"
+            << "each point standing for its nearest vertex.\n\n"
             << (all ? "detect options, all of them (default in brackets):\n"
                     : "common detect options (default in brackets; gisym --help-all lists every option):\n");
   const gisym::DetectOptions defaults;
@@ -220,9 +222,9 @@ std::vector<std::string> map_files(const std::string& map) {
 }
 
 int eval(const std::vector<std::string>& args) {
-  const char* usage = "usage: gisym eval MESH MAP... --truth PAIRS [--max-pairs N] [--json]";
+  const char* usage = "usage: gisym eval MESH MAP... --truth PAIRS [--surface SURFACE] [--max-pairs N] [--json]";
   std::vector<std::string> positional;
-  std::string truth;
+  std::string truth, surface;
   bool json = false;
   int max_pairs = gisym::kDefaultMaxPairs;
   for (size_t k = 0; k < args.size(); ++k) {
@@ -235,6 +237,9 @@ int eval(const std::vector<std::string>& args) {
     } else if (args[k] == "--truth") {
       if (k + 1 >= args.size()) throw UsageError{"--truth needs a file of pairs"};
       truth = args[++k];
+    } else if (args[k] == "--surface") {
+      if (k + 1 >= args.size()) throw UsageError{"--surface needs a mesh file"};
+      surface = args[++k];
     } else if (args[k] == "--json") {
       json = true;
     } else if (args[k].rfind("--", 0) == 0) {
@@ -247,7 +252,7 @@ int eval(const std::vector<std::string>& args) {
   std::vector<std::string> maps;
   for (size_t k = 1; k < positional.size(); ++k)
     for (const auto& file : map_files(positional[k])) maps.push_back(file);
-  const gisym::Evaluation e = gisym::evaluate_maps(positional[0], maps, truth, max_pairs);
+  const gisym::Evaluation e = gisym::evaluate_maps(positional[0], maps, truth, max_pairs, surface);
   if (json) {
     std::cout << gisym::evaluation_json(e);
     return kExitOk;
@@ -256,7 +261,9 @@ int eval(const std::vector<std::string>& args) {
               e.mesh_path.c_str(), e.mesh.vertices, e.mesh.components, e.mesh.components == 1 ? "" : "s",
               e.truth_path.c_str(), e.pairs, e.truth_pairs, e.targets, e.seconds);
   std::printf("pair error = geodesic distance(predicted image, true image) / sqrt(area)\n");
-  if (e.point_cloud)
+  if (!e.cloud_path.empty())
+    std::printf("the maps of the points of %s, each point by its nearest vertex\n", e.cloud_path.c_str());
+  else if (e.point_cloud)
     std::printf("a point cloud: geodesics on the surface reconstructed over its points, as gisym detect makes it\n");
   if (e.geodesic_vertices > 0)
     std::printf("geodesics on a simplification to %d vertices: the heat method underflows on the mesh itself\n",

@@ -141,6 +141,15 @@ std::string evaluate(const std::string& name, const Eigen::MatrixXd& V, const Ei
   return gisym::evaluation_json(gisym::evaluate_maps(name, V, F, maps, map_names, truth_name, pairs, max_pairs));
 }
 
+std::string evaluate_on_surface(const std::string& name, const Eigen::MatrixXd& P, const std::vector<Eigen::VectorXi>& maps,
+                                const std::vector<std::string>& map_names, const std::string& truth_name,
+                                const Eigen::MatrixXi& pairs, int max_pairs, const std::string& surface_name,
+                                const Eigen::MatrixXd& Vs, const Eigen::MatrixXi& Fs) {
+  nb::gil_scoped_release released;
+  return gisym::evaluation_json(
+      gisym::evaluate_maps_on_surface(name, P, maps, map_names, truth_name, pairs, max_pairs, surface_name, Vs, Fs));
+}
+
 }  // namespace
 
 NB_MODULE(_core, m) {
@@ -220,4 +229,7 @@ NB_MODULE(_core, m) {
   }, nb::arg("path"), nb::arg("vertices"), "A file of ground-truth pairs 'i j'.");
   m.def("evaluate", &evaluate, nb::arg("name"), nb::arg("V"), nb::arg("F"), nb::arg("maps"), nb::arg("map_names"),
         nb::arg("truth_name"), nb::arg("pairs"), nb::arg("max_pairs"), "gisym eval --json's text.");
+  m.def("evaluate_on_surface", &evaluate_on_surface, nb::arg("name"), nb::arg("P"), nb::arg("maps"), nb::arg("map_names"),
+        nb::arg("truth_name"), nb::arg("pairs"), nb::arg("max_pairs"), nb::arg("surface_name"), nb::arg("Vs"),
+        nb::arg("Fs"), "gisym eval --surface --json's text.");
 }
