@@ -120,9 +120,7 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
     // A cloud of more points than solve_vertices gets its surface over an even subsample of
     // them, the others mapping as their nearest point on it: its Laplacians are then made from
     // its points (cloud_laplacian_neighbors), not from a simplification's triangles.
-    std::vector<int> sampled;
-    if (o.solve_vertices > 0) sampled = grid_subsample(V_in, o.solve_vertices);
-    else for (Eigen::Index i = 0; i < V_in.rows(); ++i) sampled.push_back(static_cast<int>(i));
+    const std::vector<int> sampled = grid_subsample(V_in, o.solve_vertices);  // all of them for 0
     Eigen::MatrixXi F_sampled;
     point_cloud_surface(path, V_in(sampled, Eigen::all), o.cloud, F_sampled);
     F_all = F_sampled.unaryExpr([&](int v) { return sampled[static_cast<size_t>(v)]; });
@@ -230,7 +228,7 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
   };
   // A cloud's cotangent Laplacian and areas from its points' fans, the Belkin-Sun-Wang kernel's
   // width from their spacing.
-  const bool cloud_laplacian = report.point_cloud && !simplified && o.cloud_laplacian_neighbors > 0;
+  const bool cloud_laplacian = report.point_cloud && o.cloud_laplacian_neighbors > 0;  // a cloud is subsampled, never simplified
   report.cloud_laplacian = cloud_laplacian;
   Eigen::SparseMatrix<double> cloud_K;
   Eigen::MatrixXi cloud_fans;  // the Belkin-Sun-Wang kernel's neighbourhoods follow their edges and the surface's
@@ -242,7 +240,7 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
       cloud_fans.resize(fans.rows() + F.rows(), 3);
       cloud_fans << fans, F;
     });
-    if (!belkin) K = cloud_K;
+    if (!belkin) K = std::move(cloud_K);  // only Belkin-Sun-Wang's refinement basis needs it again
   }
   parallel_for(cotan_refinement ? 2 : 1, 1, [&](long begin, long end) {
     for (long task = begin; task < end; ++task) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <numeric>
 #include <unordered_map>
 #include <vector>
 
@@ -76,7 +77,7 @@ void point_cloud_surface(const std::string& file, const Eigen::MatrixXd& P, cons
 std::vector<int> grid_subsample(const Eigen::MatrixXd& P, int count) {
   const Eigen::Index n = P.rows();
   std::vector<int> all(static_cast<size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) all[static_cast<size_t>(i)] = static_cast<int>(i);
+  std::iota(all.begin(), all.end(), 0);
   if (n <= count || count < 1) return all;
   const Eigen::RowVector3d low = P.colwise().minCoeff();
   const double extent = (P.colwise().maxCoeff() - low).maxCoeff();

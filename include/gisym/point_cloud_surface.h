@@ -26,7 +26,7 @@ void point_cloud_surface(const std::string& file, const Eigen::MatrixXd& P, cons
 // An even subsample of at most `count` points of P (#P x 3): one point a cell of the coarsest
 // cubic grid found, by bisection of its cell size, to hold no more than `count` occupied cells
 // (the point nearest its cell's centre, the lower index on ties), in ascending order. All of P's
-// points when it has no more than `count`.
+// points when it has no more than `count`, or `count` < 1.
 std::vector<int> grid_subsample(const Eigen::MatrixXd& P, int count);
 
 // For each point i of P (#P x 3): i itself when kept[i], else the nearest point that is kept
