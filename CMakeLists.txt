@@ -85,6 +85,8 @@ add_library(gisym SHARED
   src/mesh_transfer.cpp
   src/geodesic_distortion.cpp
   src/fixed_region.cpp
+  src/feature_seeds.cpp
+  src/symmetry_group.cpp
   src/detector.cpp
   src/options.cpp
   src/report.cpp

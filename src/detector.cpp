@@ -10,6 +10,7 @@
 
 #include "gisym/correspondence.h"
 #include "gisym/error.h"
+#include "gisym/feature_seeds.h"
 #include "gisym/fixed_region.h"
 #include "gisym/geodesic_distortion.h"
 #include "gisym/laplacian.h"
@@ -350,15 +351,28 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
   // The fixed regions of the picked symmetries (when there are several to order), within two
   // query spacings (the mesh has area 1): a ball of that radius holds about a dozen queries.
   std::unique_ptr<FixedRegion> fixed_region;
-  const QueryMapFixedRegion query_map_fixed_region = [&](const Eigen::VectorXi& image) {
+  const auto query_region = [&]() -> const FixedRegion& {
     if (!fixed_region)
       fixed_region = std::make_unique<FixedRegion>(geodesic.graph(), query_vertices, A(query_vertices),
                                                    2.0 / std::sqrt(static_cast<double>(query_vertices.size())));
-    return (*fixed_region)(image_vertices(image));
+    return *fixed_region;
   };
+  const QueryMapFixedRegion query_map_fixed_region = [&](const Eigen::VectorXi& image) {
+    return query_region()(image_vertices(image));
+  };
+  // The symmetry group's search: maps compared by where they send the queries, and start maps
+  // from correspondences of feature points (on the queries, as positions in `points`).
+  const QueryMapAgreement query_map_agreement = [&](const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride) {
+    return query_region().agreement(image_vertices(a), image_vertices(b), stride);
+  };
+  std::vector<Eigen::VectorXi> seed_maps;
+  if (o.detection.max_group_order > 1)
+    for (const Eigen::VectorXi& seed :
+         feature_seeds(geodesic.graph(), basis, basis_values.segment(null, basis_size), query_vertices, o.group_seeds).maps)
+      seed_maps.push_back(seed.unaryExpr([&](int r) { return queries[static_cast<size_t>(r)]; }));
   report.detection = detect_symmetries(rows_at(s), point_areas, queries, o.detection, rows_at(basis),
                                        basis_values.segment(null, basis_size), query_map_distortion,
-                                       &orientation_at_points, query_map_fixed_region);
+                                       &orientation_at_points, query_map_fixed_region, query_map_agreement, seed_maps);
   timer.done("detection");
 
   // 6. Correspondences for every vertex, in the input's own vertex order, and their distortion.
@@ -376,8 +390,13 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
     every_vertex.resize(static_cast<size_t>(n));
     std::iota(every_vertex.begin(), every_vertex.end(), 0);
   }
-  for (const int k : report.detection.symmetries) {
+  for (size_t picked = 0; picked < report.detection.symmetries.size(); ++picked) {
+    const int k = report.detection.symmetries[picked];
     const Candidate& c = report.detection.candidates[static_cast<size_t>(k)];
+    // An element of the group of another order than 2 is no involution (its C is not symmetric).
+    const SymmetryGroup& group = report.detection.group;
+    const MapProjection projection =
+        report.detection.group_searched && group.orders[picked] != 2 ? MapProjection::Orthogonal : o.final_projection;
     Symmetry sym;
     sym.candidate = k;
     sym.signs = c.signs;
@@ -396,7 +415,7 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
       rounds.first = static_cast<int>(basis_size);
       rounds.step = o.final_step;
       rounds.samples = o.final_samples;
-      rounds.projection = o.final_projection;
+      rounds.projection = projection;
       if (c.collapse_stopped) rounds.collapse_stop = o.detection.rescue_collapse_stop;
       local = refine_symmetry_map(final_basis, A, geodesic.graph(), local, rounds, {&orientation, c.orientation});
     }
@@ -408,7 +427,7 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
       if (c.functional_map.size() > 0) {
         MapRefinementOptions whole;  // one round, in the whole basis
         whole.first = static_cast<int>(end_basis.cols());
-        whole.projection = o.final_projection;
+        whole.projection = projection;
         const Eigen::MatrixXd C = refine_map_on(end_basis, A, every_vertex, local, whole).C;
         full = map_from_functional_map(full_basis, C, *full_graph, {}, 0, {&full_orientation, c.orientation}, &full);
       }

@@ -9,7 +9,8 @@ FixedRegion::FixedRegion(const EdgeGraph& graph, const std::vector<int>& samples
     : near_vertices_(samples.size()), near_samples_(samples.size()), weights_(weights) {
   int vertices = 0;
   for (const int v : samples) vertices = std::max(vertices, v + 1);
-  std::vector<int> position(static_cast<size_t>(vertices), -1);
+  position_.assign(static_cast<size_t>(vertices), -1);
+  std::vector<int>& position = position_;
   for (size_t r = 0; r < samples.size(); ++r) position[static_cast<size_t>(samples[r])] = static_cast<int>(r);
   std::vector<std::pair<int, double>> reached;
   for (size_t r = 0; r < samples.size(); ++r) {
@@ -33,6 +34,18 @@ double FixedRegion::operator()(const Eigen::VectorXi& image) const {
     if (std::all_of(ball.begin(), ball.end(), in_place)) region += weights_[static_cast<Eigen::Index>(r)];
   }
   return weights_.sum() > 0 ? region / weights_.sum() : 0.0;
+}
+
+double FixedRegion::agreement(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride) const {
+  double agree = 0, total = 0;
+  for (Eigen::Index r = 0; r < a.size(); r += std::max(stride, 1)) {
+    total += weights_[r];
+    const int p = a[r] >= 0 && a[r] < static_cast<int>(position_.size()) ? position_[static_cast<size_t>(a[r])] : -1;
+    if (p < 0) continue;
+    const std::vector<int>& near = near_vertices_[static_cast<size_t>(p)];
+    if (std::binary_search(near.begin(), near.end(), b[r])) agree += weights_[r];
+  }
+  return total > 0 ? agree / total : 0.0;
 }
 
 }  // namespace gisym

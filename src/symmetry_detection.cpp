@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
+#include <tuple>
 
 #include "gisym/parallel.h"
 
@@ -517,7 +519,7 @@ class CandidateRefinement {
       const Eigen::VectorXi start = eigenbasis_.coarse_start(c);
       const std::vector<int> start_map(start.data(), start.data() + start.size());
       for (const int first : starts) {
-        Key key(first, start_map);
+        Key key(first, c.orientation, start_map);
         const bool queued = std::any_of(new_refinements.begin(), new_refinements.end(),
                                         [&](const auto& job) { return job.first == key; });
         if (!queued && !done_.count(key)) new_refinements.emplace_back(key, &c);
@@ -527,7 +529,7 @@ class CandidateRefinement {
     std::vector<Candidate> done(new_refinements.size());
     parallel_tasks(static_cast<long>(new_refinements.size()), [&](long j) {
       const auto& [key, candidate] = new_refinements[static_cast<size_t>(j)];
-      done[static_cast<size_t>(j)] = refined_from(*candidate, refinement, key.first);
+      done[static_cast<size_t>(j)] = refined_from(*candidate, refinement, std::get<0>(key));
     });
     for (size_t j = 0; j < done.size(); ++j) done_.emplace(new_refinements[j].first, std::move(done[j]));
     for (size_t k = 0; k < keys.size(); ++k) {
@@ -539,7 +541,7 @@ class CandidateRefinement {
   std::vector<Candidate> refined;  // in the order refine() appended them
 
  private:
-  using Key = std::pair<int, std::vector<int>>;
+  using Key = std::tuple<int, int, std::vector<int>>;  // first round, orientation, start map
 
   // A refined map, its distortion measured if it passes the other gates.
   Candidate measure(Candidate r) const {
@@ -551,7 +553,9 @@ class CandidateRefinement {
   // and replaced by the result if that is an eligible reflection: such a map may still fix much
   // of the shape or distort it (a mixture of the mirror with a half-turn of the torso, or with
   // the identity on a region), and the term pulls the mirror out of it. Only from such maps: from
-  // every refined map, a shape with no symmetry got a reflection that passes every gate.
+  // every refined map, a shape with no symmetry got a reflection that passes every gate. Not
+  // from a candidate known to keep orientation (orientation +1: a composition of two reflections
+  // in the group's search), which would become another element.
   Candidate refined_from(const Candidate& candidate, const MapRefinementOptions& refinement, int first) const {
     Candidate unnamed = candidate;
     unnamed.source.clear();
@@ -560,7 +564,7 @@ class CandidateRefinement {
     rounds.identity_stop = gates_.options.identity_stop;
     Candidate r = measure(eigenbasis_.refined(unnamed, rounds, 0));
     r.collapse_stopped = rounds.collapse_stop > 0;
-    if (eigenbasis_.orientation && gates_.commutes(r)) {
+    if (eigenbasis_.orientation && candidate.orientation <= 0 && gates_.commutes(r)) {
       Candidate pulled = measure(eigenbasis_.refined(r, rounds, -1));
       pulled.collapse_stopped = r.collapse_stopped;
       if (gates_.eligible(pulled) && pulled.orientation < 0) r = std::move(pulled);
@@ -619,6 +623,165 @@ void refine_compose_pick(CandidatePool& pool, CandidateRefinement& refinement, c
   }, true);
 }
 
+// Two maps are one element of the group where they agree on at least this share of the queries'
+// area (QueryMapAgreement); a map is the identity where it agrees with it so.
+constexpr double same_element = 0.3;
+// A reflection fixes a curve: it moves a band of the queries (this share at least) by less than
+// the agreement's radius; a rotation moves only the queries near its poles so little.
+constexpr double fixed_curve_share = 0.03;
+
+// The symmetry group (symmetry_group.h). Its elements: the eligible refined candidates, the maps
+// refined from the seeds and from the compositions of the elements found, each kept when it passes
+// the gates and agrees with no element found before (nor with the identity); then those below the
+// retention gap of the best, and those whose powers never reach the identity (a symmetry of a
+// compact shape has finite order), left out until every one left has an order.
+class GroupSearch {
+ public:
+  GroupSearch(const QuerySamples& q, const MapScores& scores, const Gates& gates, CandidateRefinement& refinement,
+              const MapRefinementOptions& rounds, const QueryMapAgreement& agreement)
+      : q_(q), scores_(scores), gates_(gates), refinement_(refinement), rounds_(rounds), agreement_(agreement),
+        position_(static_cast<size_t>(q.s.rows()), -1),
+        identity_(Eigen::Map<const Eigen::VectorXi>(q.queries.data(), static_cast<Eigen::Index>(q.queries.size()))) {
+    for (size_t r = 0; r < q.queries.size(); ++r) position_[static_cast<size_t>(q.queries[r])] = static_cast<int>(r);
+  }
+
+  struct Element {
+    Candidate map;
+    int candidate = -1;  // its index among the candidates it came from; -1: found here
+  };
+  // The elements found from `candidates` (ranked) and `seeds`, in the order found.
+  std::vector<Element> elements(const std::vector<Candidate>& candidates, const std::vector<Eigen::VectorXi>& seeds) {
+    const int most = std::max(gates_.options.max_group_order - 1, 0);
+    std::vector<Candidate> starts;
+    for (const Eigen::VectorXi& seed : seeds) starts.push_back(scores_.score(q_.signs_of(seed, q_.queries), "feature", seed));
+    const std::vector<Candidate> from_seeds = refined(starts);
+    // The retention gap counts from the best eligible map's.
+    for (const auto* list : {&candidates, &from_seeds})
+      for (const Candidate& c : *list)
+        if (c.functional_map.size() > 0 && gates_.eligible(c)) lowest_retention_ = std::max(lowest_retention_, c.retention);
+    lowest_retention_ -= gates_.options.max_retention_gap;
+    for (size_t k = 0; k < candidates.size(); ++k) consider(candidates[k], most, static_cast<int>(k));
+    for (const Candidate& c : from_seeds) consider(c, most);
+    // Compositions: each round composes the pairs with an element found in the last one.
+    for (size_t old = 0; static_cast<int>(elements_.size()) < most;) {
+      const size_t n = elements_.size();
+      std::vector<Candidate> products;
+      for (size_t i = 0; i < n; ++i)
+        for (size_t j = 0; j < n; ++j) {
+          if (std::max(i, j) < old) continue;
+          const Eigen::VectorXi p = compose(elements_[i].map.query_map, elements_[j].map.query_map);
+          if (match(p) != -2) continue;
+          const bool repeat = std::any_of(products.begin(), products.end(), [&](const Candidate& c) {
+            return agreement_(c.query_map, p, 1) >= same_element;
+          });
+          if (repeat) continue;
+          products.push_back(scores_.score(q_.signs_of(p, q_.queries), "group-composition", p));
+          products.back().orientation = elements_[i].map.orientation * elements_[j].map.orientation;
+        }
+      old = n;
+      if (products.empty()) break;
+      for (const Candidate& c : refined(products)) consider(c, most);
+      if (elements_.size() == n) break;
+    }
+    std::vector<Element> kept = std::move(elements_);
+    // Finite orders.
+    for (;;) {
+      std::vector<Candidate> maps;
+      for (const Element& e : kept) maps.push_back(e.map);
+      const SymmetryGroup g = group(maps);
+      std::vector<Element> ordered;
+      for (size_t i = 0; i < kept.size(); ++i)
+        if (g.orders[i] > 0) ordered.push_back(kept[i]);
+      if (ordered.size() == kept.size()) break;
+      kept = std::move(ordered);
+    }
+    return kept;
+  }
+
+  // The group of `elements` (in that order): products, orders, name.
+  SymmetryGroup group(const std::vector<Candidate>& elements) const {
+    SymmetryGroup g;
+    const size_t n = elements.size();
+    g.product.assign(n, std::vector<int>(n, -2));
+    g.match.assign(n, std::vector<double>(n, 0.0));
+    for (size_t i = 0; i < n; ++i) {
+      g.orientation.push_back(elements[i].orientation < 0 ? -1 : 1);
+      g.fixes_curve.push_back(agreement_(identity_, elements[i].query_map, 1) >= fixed_curve_share);
+      for (size_t j = 0; j < n; ++j)
+        g.product[i][j] = match(compose(elements[i].query_map, elements[j].query_map), n,
+                                [&](size_t e) -> const Eigen::VectorXi& { return elements[e].query_map; }, &g.match[i][j]);
+    }
+    classify_group(g);
+    return g;
+  }
+
+ private:
+  // Adds c to the elements when it is one (candidate: its index, or -1).
+  void consider(const Candidate& c, int most, int candidate = -1) {
+    if (static_cast<int>(elements_.size()) >= most || c.functional_map.size() == 0 || !gates_.eligible(c) ||
+        c.retention < lowest_retention_)
+      return;
+    for (Eigen::Index r = 0; r < c.query_map.size(); ++r)
+      if (position_[static_cast<size_t>(c.query_map[r])] < 0) return;
+    if (match(c.query_map) == -2) elements_.push_back({c, candidate});
+  }
+  // Each candidate's refinements (one per first round), the better by the gates' ranking.
+  std::vector<Candidate> refined(const std::vector<Candidate>& starts) {
+    const size_t before = refinement_.refined.size();
+    refinement_.refine(starts, rounds_);
+    const size_t per = starts.empty() ? 0 : (refinement_.refined.size() - before) / starts.size();
+    std::vector<Candidate> out;
+    for (size_t k = 0; k < starts.size() && per > 0; ++k) {
+      const Candidate* best = &refinement_.refined[before + k * per];
+      for (size_t j = 1; j < per; ++j) {
+        const Candidate& c = refinement_.refined[before + k * per + j];
+        if (gates_.better(c, *best)) best = &c;
+      }
+      out.push_back(*best);
+    }
+    return out;
+  }
+  // (a o b) on the queries; b's images are queries.
+  Eigen::VectorXi compose(const Eigen::VectorXi& a, const Eigen::VectorXi& b) const {
+    Eigen::VectorXi out(b.size());
+    for (Eigen::Index r = 0; r < b.size(); ++r) out[r] = a[position_[static_cast<size_t>(b[r])]];
+    return out;
+  }
+  int match(const Eigen::VectorXi& map) const {
+    return match(map, elements_.size(), [&](size_t e) -> const Eigen::VectorXi& { return elements_[e].map.query_map; }, nullptr);
+  }
+  // The element e < count, its map map_of(e), that `map` is (-1: the identity; -2: none), and
+  // how well they agree.
+  template <typename MapOf>
+  int match(const Eigen::VectorXi& map, size_t count, const MapOf& map_of, double* share) const {
+    const double identity = agreement_(identity_, map, 1);
+    if (share) *share = identity;
+    if (identity >= same_element) return -1;
+    // The element that agrees best on a few queries, then checked on all.
+    int best = -2;
+    double best_quick = 0;
+    for (size_t e = 0; e < count; ++e) {
+      const double quick = agreement_(map_of(e), map, 8);
+      if (quick > best_quick) best_quick = quick, best = static_cast<int>(e);
+    }
+    if (best < 0) return -2;
+    const double agree = agreement_(map_of(static_cast<size_t>(best)), map, 1);
+    if (share) *share = std::max(identity, agree);
+    return agree >= same_element ? best : -2;
+  }
+
+  const QuerySamples& q_;
+  const MapScores& scores_;
+  const Gates& gates_;
+  CandidateRefinement& refinement_;
+  const MapRefinementOptions& rounds_;
+  const QueryMapAgreement& agreement_;
+  std::vector<int> position_;  // per point, its position among the queries (-1: not one)
+  Eigen::VectorXi identity_;   // the identity's map of the queries
+  std::vector<Element> elements_;
+  double lowest_retention_ = 0;  // of an element: the best eligible map's less the retention gap
+};
+
 // How close each reported symmetry came to the gates it passed, and to the next candidate: the
 // one reported after it, else the best one not reported that is another symmetry than every
 // reported one.
@@ -670,7 +833,8 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
                                   const std::vector<int>& queries, const DetectionOptions& options,
                                   const Eigen::MatrixXd& eigenbasis, const Eigen::VectorXd& eigenvalues,
                                   const QueryMapDistortion& distortion, const OrientationFeatures* orientation,
-                                  const QueryMapFixedRegion& fixed_region) {
+                                  const QueryMapFixedRegion& fixed_region, const QueryMapAgreement& agreement,
+                                  const std::vector<Eigen::VectorXi>& seeds) {
   DetectionResult result;
   if (orientation && orientation->functions < 2) orientation = nullptr;
   const QuerySamples samples(signature, weights, queries, 1000);
@@ -706,6 +870,20 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     refine_compose_pick(pool, refinement, maps, samples, gates, stopped, result);
   }
 
+  // The symmetry group: every element found becomes a symmetry, of which max_symmetries are kept
+  // below, after their ordering.
+  const bool group_search = refining && agreement && options.max_group_order > 1;
+  std::unique_ptr<GroupSearch> group;
+  if (group_search) {
+    group = std::make_unique<GroupSearch>(samples, scores, gates, refinement, options.refinement, agreement);
+    std::vector<GroupSearch::Element> elements = group->elements(result.candidates, seeds);
+    result.symmetries.clear();
+    for (GroupSearch::Element& e : elements) {
+      result.symmetries.push_back(e.candidate >= 0 ? e.candidate : static_cast<int>(result.candidates.size()));
+      if (e.candidate < 0) result.candidates.push_back(std::move(e.map));
+    }
+    result.group_searched = true;
+  }
   // The picked symmetries in their reported order (Gates::report_key). Only their order: which
   // candidates are refined, composed and picked stays with retention alone (docs/method.md,
   // "Defaults").
@@ -717,6 +895,13 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
       }
     const auto key = [&](int k) { return gates.report_key(result.candidates[static_cast<size_t>(k)]); };
     std::stable_sort(result.symmetries.begin(), result.symmetries.end(), [&](int a, int b) { return key(a) > key(b); });
+  }
+  if (group) {
+    std::vector<Candidate> ordered;
+    for (const int k : result.symmetries) ordered.push_back(result.candidates[static_cast<size_t>(k)]);
+    result.group = group->group(ordered);
+    result.group.elements = result.symmetries;
+    if (static_cast<int>(result.symmetries.size()) > options.max_symmetries) result.symmetries.resize(static_cast<size_t>(options.max_symmetries));
   }
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
   result.margins = gate_margins(result, samples, gates);

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "gisym/feature_seeds.h"
 #include "gisym/laplace_spectrum.h"
 #include "gisym/memory_estimate.h"
 #include "gisym/pair_rotation.h"
@@ -102,6 +103,8 @@ struct DetectOptions {
   // Matrix Market); empty: not written.
   std::string export_matrices;
   DetectionOptions detection;
+  // Start maps of the symmetry group's search (DetectionOptions::max_group_order).
+  FeatureSeedOptions group_seeds;
 };
 
 // One reported symmetry.

@@ -20,11 +20,16 @@ class FixedRegion {
   FixedRegion(const EdgeGraph& graph, const std::vector<int>& samples, const Eigen::VectorXd& weights, double radius);
   // image[r] = T(samples[r]), a vertex index.
   double operator()(const Eigen::VectorXi& image) const;
+  // The share of the samples (area-weighted) where two maps agree: b[r] within `radius` of
+  // a[r], which must be a sample to agree. a = the samples themselves: the share a map b moves by
+  // less than the radius. With `stride` > 1, on every stride-th sample only (a quick test).
+  double agreement(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride = 1) const;
 
  private:
   std::vector<std::vector<int>> near_vertices_;  // per sample, the vertices within radius, sorted
   std::vector<std::vector<int>> near_samples_;   // ... and the samples among them (positions)
   Eigen::VectorXd weights_;
+  std::vector<int> position_;  // per vertex, its position among the samples (-1: not one)
 };
 
 }  // namespace gisym

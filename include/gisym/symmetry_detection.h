@@ -9,6 +9,7 @@
 #include "gisym/map_refinement.h"
 #include "gisym/negative_eigenfunctions.h"
 #include "gisym/sign_sequence.h"
+#include "gisym/symmetry_group.h"
 
 namespace gisym {
 
@@ -75,6 +76,10 @@ struct DetectionOptions {
   // the map is collapsing to the identity, and is scored as the identity, which no gate passes
   // (MapRefinementOptions::identity_stop; docs/method.md, "Defaults"); 0: refined to the end.
   double identity_stop = 0.95;
+  // The symmetry group is closed under composition up to this many elements, the identity
+  // included (120: the icosahedral group with its mirrors); 0 or 1: no group search, the
+  // symmetries picked as the paper's.
+  int max_group_order = 120;
 };
 
 // One candidate sign sequence and how it scored.
@@ -121,6 +126,10 @@ struct DetectionResult {
   // (max_distortion) where it was measured, else the coordinate score (max_coordinate_score).
   bool refined = false, measured = false;
   std::vector<GateMargins> margins;    // per symmetry, in the order of `symmetries`
+  // With a group search (max_group_order, and an agreement): every element found, of which
+  // `symmetries` holds the first max_symmetries.
+  SymmetryGroup group;
+  bool group_searched = false;
 };
 
 // The geodesic distortion of a map given on the queries (image[r] = T(queries[r])); see
@@ -128,6 +137,9 @@ struct DetectionResult {
 using QueryMapDistortion = std::function<double(const Eigen::VectorXi& image)>;
 // The share of the queries in a region that a map given on them leaves in place; see FixedRegion.
 using QueryMapFixedRegion = std::function<double(const Eigen::VectorXi& image)>;
+// The share of the queries where two maps given on them agree (FixedRegion::agreement; the first
+// map's images queries), on every stride-th query.
+using QueryMapAgreement = std::function<double(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride)>;
 
 // Runs sections 4.1 and 4.2 (negative eigenfunctions, coupling, groups), makes candidates from
 // the groups, their compositions, low-dimensional seeds and (optionally) the exhaustive search,
@@ -147,12 +159,19 @@ using QueryMapFixedRegion = std::function<double(const Eigen::VectorXi& image)>;
 // are pulled towards reflections (see DetectionOptions::orientation_functions).
 // fixed_region: measures the picked refined symmetries when there are several, for their order
 // (empty: the share of queries they fix stands in for it).
+// agreement and seeds: the symmetry group's search (DetectionOptions::max_group_order): maps are
+// told apart by where they send the queries (agreement), which a rotation's eigenfunctions in
+// repeated eigenspaces do not show in the signature; seeds (images of the queries, as
+// query_map) are start maps refined besides the candidates' (feature_seeds.h). Empty agreement:
+// no group search.
 DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen::VectorXd& weights,
                                   const std::vector<int>& queries, const DetectionOptions& options,
                                   const Eigen::MatrixXd& eigenbasis = {}, const Eigen::VectorXd& eigenvalues = {},
                                   const QueryMapDistortion& distortion = {},
                                   const OrientationFeatures* orientation = nullptr,
-                                  const QueryMapFixedRegion& fixed_region = {});
+                                  const QueryMapFixedRegion& fixed_region = {},
+                                  const QueryMapAgreement& agreement = {},
+                                  const std::vector<Eigen::VectorXi>& seeds = {});
 
 // A deterministic subsample of at most `count` of the vertices 0..n-1 (evenly strided).
 std::vector<int> sample_vertices(int n, int count);
