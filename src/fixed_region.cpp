@@ -6,28 +6,31 @@ namespace gisym {
 
 FixedRegion::FixedRegion(const EdgeGraph& graph, const std::vector<int>& samples, const Eigen::VectorXd& weights,
                          double radius)
-    : near_vertices_(samples.size()), near_samples_(samples.size()), weights_(weights) {
+    : near_vertices_(samples.size()), near_samples_(samples.size()), weights_(weights), radius_(radius) {
   int vertices = 0;
   for (const int v : samples) vertices = std::max(vertices, v + 1);
   position_.assign(static_cast<size_t>(vertices), -1);
-  std::vector<int>& position = position_;
-  for (size_t r = 0; r < samples.size(); ++r) position[static_cast<size_t>(samples[r])] = static_cast<int>(r);
+  for (size_t r = 0; r < samples.size(); ++r) position_[static_cast<size_t>(samples[r])] = static_cast<int>(r);
   std::vector<std::pair<int, double>> reached;
   for (size_t r = 0; r < samples.size(); ++r) {
-    graph.within(samples[r], radius, reached);
+    graph.within(samples[r], 2 * radius, reached);
     for (const auto& [v, d] : reached) {
-      near_vertices_[r].push_back(v);
-      if (v < vertices && position[static_cast<size_t>(v)] >= 0) near_samples_[r].push_back(position[static_cast<size_t>(v)]);
+      near_vertices_[r].emplace_back(v, d);
+      if (d < radius && v < vertices && position_[static_cast<size_t>(v)] >= 0)
+        near_samples_[r].push_back(position_[static_cast<size_t>(v)]);
     }
     std::sort(near_vertices_[r].begin(), near_vertices_[r].end());
   }
 }
 
+bool FixedRegion::near(int r, int v, double within) const {
+  const std::vector<std::pair<int, double>>& ball = near_vertices_[static_cast<size_t>(r)];
+  const auto found = std::lower_bound(ball.begin(), ball.end(), std::make_pair(v, -1.0));
+  return found != ball.end() && found->first == v && found->second < within;
+}
+
 double FixedRegion::operator()(const Eigen::VectorXi& image) const {
-  const auto in_place = [&](int r) {
-    const std::vector<int>& near = near_vertices_[static_cast<size_t>(r)];
-    return std::binary_search(near.begin(), near.end(), image[r]);
-  };
+  const auto in_place = [&](int r) { return near(r, image[r], radius_); };
   double region = 0;
   for (size_t r = 0; r < near_samples_.size(); ++r) {
     const std::vector<int>& ball = near_samples_[r];  // the sample itself included
@@ -36,14 +39,12 @@ double FixedRegion::operator()(const Eigen::VectorXi& image) const {
   return weights_.sum() > 0 ? region / weights_.sum() : 0.0;
 }
 
-double FixedRegion::agreement(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride) const {
+double FixedRegion::agreement(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride, double reach) const {
   double agree = 0, total = 0;
   for (Eigen::Index r = 0; r < a.size(); r += std::max(stride, 1)) {
     total += weights_[r];
     const int p = a[r] >= 0 && a[r] < static_cast<int>(position_.size()) ? position_[static_cast<size_t>(a[r])] : -1;
-    if (p < 0) continue;
-    const std::vector<int>& near = near_vertices_[static_cast<size_t>(p)];
-    if (std::binary_search(near.begin(), near.end(), b[r])) agree += weights_[r];
+    if (p >= 0 && near(p, b[r], std::min(reach, 2.0) * radius_)) agree += weights_[r];
   }
   return total > 0 ? agree / total : 0.0;
 }

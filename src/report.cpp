@@ -159,6 +159,37 @@ std::string gates(const DetectionResult& detection) {
          (detection.measured ? "max-distortion" : "max-coordinate-score");
 }
 
+// The symmetry group's section: its elements (symmetry-<k> for the first max_symmetries), the
+// composition table (products[i][j]: element i o element j, -1 the identity, null none found).
+std::string group_json(const DetectReport& r) {
+  const DetectionResult& d = r.detection;
+  if (!d.group_searched) return "{\"searched\": false}";
+  const SymmetryGroup& g = d.group;
+  std::string elements;
+  for (size_t i = 0; i < g.elements.size(); ++i) {
+    const std::string kind = g.orientation[i] > 0 ? "rotation" : g.orders[i] == 2 ? "reflection" : "rotoreflection";
+    elements += std::string(i ? ",\n      " : "\n      ") + "{\"id\": " + std::to_string(i) + ", \"candidate\": " +
+                std::to_string(g.elements[i]) + ", \"type\": " + quote(kind) + ", \"order\": " + std::to_string(g.orders[i]) +
+                ", \"fixes_curve\": " + boolean(g.fixes_curve[i]) + ", \"file\": " +
+                (i < r.symmetries.size() ? quote(symmetry_file_name(i)) : std::string("null")) + "}";
+  }
+  const auto table = [&](const auto& cell) {
+    std::string rows;
+    for (size_t i = 0; i < g.product.size(); ++i) {
+      rows += std::string(i ? ",\n      [" : "\n      [");
+      for (size_t j = 0; j < g.product[i].size(); ++j) rows += (j ? ", " : "") + cell(i, j);
+      rows += "]";
+    }
+    return "[" + rows + (rows.empty() ? "]" : "\n    ]");
+  };
+  return "{\"searched\": true, \"order\": " + std::to_string(g.order()) + ", \"name\": " + quote(g.name) +
+         ", \"closed\": " + boolean(g.closed) + ",\n    \"elements\": [" + elements + (elements.empty() ? "]" : "\n    ]") +
+         ",\n    \"products\": " + table([&](size_t i, size_t j) {
+           return g.product[i][j] == -2 ? std::string("null") : std::to_string(g.product[i][j]);
+         }) +
+         ",\n    \"product_agreement\": " + table([&](size_t i, size_t j) { return num(g.match[i][j]); }) + "}";
+}
+
 }  // namespace
 
 std::string largest_component_note(const DetectReport& r, const DetectOptions& options) {
@@ -288,6 +319,7 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
            ", \"retention\": " + num(s.retention) + ", \"refined\": " + boolean(s.refined) + ", \"orientation\": " + quote(orientation_word(s.orientation)) + ", \"distortion\": " + num(s.distortion) + ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) +
            ", \"margins\": " + object(r.detection.margins[id]) + "}";
   }) << ",\n";
+  j << "  \"group\": " << group_json(r) << ",\n";
   j << "  \"timings\": " << object(r.timings) << ",\n";
   j << "  \"threads\": " << r.threads << "\n}\n";
   return j.str();

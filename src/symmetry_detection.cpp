@@ -623,18 +623,20 @@ void refine_compose_pick(CandidatePool& pool, CandidateRefinement& refinement, c
   }, true);
 }
 
-// Two maps are one element of the group where they agree on at least this share of the queries'
-// area (QueryMapAgreement); a map is the identity where it agrees with it so.
-constexpr double same_element = 0.3;
+// Two maps are one element of the group where they agree within this many agreement radii on at
+// least this share of the queries' area (QueryMapAgreement); a map is the identity where it
+// agrees with it so. Distinct elements agree on at most a third, two maps of one on nine tenths
+// (docs/method.md, "The symmetry group").
+constexpr double same_reach = 2, same_element = 0.5;
 // A reflection fixes a curve: it moves a band of the queries (this share at least) by less than
 // the agreement's radius; a rotation moves only the queries near its poles so little.
 constexpr double fixed_curve_share = 0.03;
 
-// The symmetry group (symmetry_group.h). Its elements: the eligible refined candidates, the maps
-// refined from the seeds and from the compositions of the elements found, each kept when it passes
-// the gates and agrees with no element found before (nor with the identity); then those below the
-// retention gap of the best, and those whose powers never reach the identity (a symmetry of a
-// compact shape has finite order), left out until every one left has an order.
+// The symmetry group (symmetry_group.h). Its elements: the eligible refined candidates within the
+// retention gap of the best, the maps refined from the seeds and from the compositions of the
+// elements found, each kept when it passes the gates and agrees with no element found before (nor
+// with the identity); then elements left out until the rest is closed under composition and each
+// has a finite order (a symmetry of a compact shape has one).
 class GroupSearch {
  public:
   GroupSearch(const QuerySamples& q, const MapScores& scores, const Gates& gates, CandidateRefinement& refinement,
@@ -672,7 +674,7 @@ class GroupSearch {
           const Eigen::VectorXi p = compose(elements_[i].map.query_map, elements_[j].map.query_map);
           if (match(p) != -2) continue;
           const bool repeat = std::any_of(products.begin(), products.end(), [&](const Candidate& c) {
-            return agreement_(c.query_map, p, 1) >= same_element;
+            return agreement_(c.query_map, p, 1, same_reach) >= same_element;
           });
           if (repeat) continue;
           products.push_back(scores_.score(q_.signs_of(p, q_.queries), "group-composition", p));
@@ -684,11 +686,25 @@ class GroupSearch {
       if (elements_.size() == n) break;
     }
     std::vector<Element> kept = std::move(elements_);
-    // Finite orders.
+    // A composition of two symmetries is one: while some composition is none of the elements,
+    // the element in the most such compositions is left out (of those, the least retention).
+    // Then the elements whose powers never reach the identity.
     for (;;) {
       std::vector<Candidate> maps;
       for (const Element& e : kept) maps.push_back(e.map);
       const SymmetryGroup g = group(maps);
+      std::vector<int> missing(kept.size(), 0);
+      for (size_t i = 0; i < kept.size(); ++i)
+        for (size_t j = 0; j < kept.size(); ++j)
+          if (g.product[i][j] == -2) ++missing[i], ++missing[j];
+      size_t worst = 0;
+      for (size_t i = 1; i < kept.size(); ++i)
+        if (missing[i] > missing[worst] || (missing[i] == missing[worst] && kept[i].map.retention < kept[worst].map.retention))
+          worst = i;
+      if (!kept.empty() && missing[worst] > 0) {
+        kept.erase(kept.begin() + static_cast<long>(worst));
+        continue;
+      }
       std::vector<Element> ordered;
       for (size_t i = 0; i < kept.size(); ++i)
         if (g.orders[i] > 0) ordered.push_back(kept[i]);
@@ -706,7 +722,7 @@ class GroupSearch {
     g.match.assign(n, std::vector<double>(n, 0.0));
     for (size_t i = 0; i < n; ++i) {
       g.orientation.push_back(elements[i].orientation < 0 ? -1 : 1);
-      g.fixes_curve.push_back(agreement_(identity_, elements[i].query_map, 1) >= fixed_curve_share);
+      g.fixes_curve.push_back(agreement_(identity_, elements[i].query_map, 1, 1) >= fixed_curve_share);
       for (size_t j = 0; j < n; ++j)
         g.product[i][j] = match(compose(elements[i].query_map, elements[j].query_map), n,
                                 [&](size_t e) -> const Eigen::VectorXi& { return elements[e].query_map; }, &g.match[i][j]);
@@ -754,18 +770,18 @@ class GroupSearch {
   // how well they agree.
   template <typename MapOf>
   int match(const Eigen::VectorXi& map, size_t count, const MapOf& map_of, double* share) const {
-    const double identity = agreement_(identity_, map, 1);
+    const double identity = agreement_(identity_, map, 1, same_reach);
     if (share) *share = identity;
     if (identity >= same_element) return -1;
     // The element that agrees best on a few queries, then checked on all.
     int best = -2;
     double best_quick = 0;
     for (size_t e = 0; e < count; ++e) {
-      const double quick = agreement_(map_of(e), map, 8);
+      const double quick = agreement_(map_of(e), map, 8, same_reach);
       if (quick > best_quick) best_quick = quick, best = static_cast<int>(e);
     }
     if (best < 0) return -2;
-    const double agree = agreement_(map_of(static_cast<size_t>(best)), map, 1);
+    const double agree = agreement_(map_of(static_cast<size_t>(best)), map, 1, same_reach);
     if (share) *share = std::max(identity, agree);
     return agree >= same_element ? best : -2;
   }

@@ -120,6 +120,14 @@ size_t detect_one(const std::string& mesh, const std::string& out_dir, const gis
       std::printf("  symmetry-%zu  %s  score %.4f  fixed %.1f%%  T(T(v))=v %.1f%%\n", k,
                   gisym::to_string(s.signs).c_str(), s.score, 100 * s.fixed_share, 100 * s.involution_share);
     }
+    const gisym::SymmetryGroup& group = report.detection.group;
+    if (report.detection.group_searched && !group.elements.empty()) {
+      std::cout << "  group " << group.name << ", order " << group.order();
+      if (group.elements.size() > report.symmetries.size())
+        std::cout << " (maps of " << report.symmetries.size() << " of its " << group.elements.size()
+                  << " elements besides the identity written: --max-symmetries)";
+      std::cout << "\n";
+    }
     std::cout << "outputs in " << out_dir << "/" << std::endl;
   }
   return report.symmetries.size();
