@@ -8,11 +8,13 @@ from pathlib import Path
 
 import numpy as np
 
-from geodesic import PairEvaluator
+from geodesic import HeatGeodesics, PairEvaluator
 from gisym_io import run_gisym, validate_outputs
 from meshfiles import read_mesh, read_sym
 
 RANKED_FIRST_MEDIAN = 0.10  # "left-right ranked first": symmetry-0's median pair error <= this
+ELEMENT_FOUND_MEDIAN = 0.05  # a group element is found: a map's median error against it <= this
+ELEMENT_SAMPLE = 200  # vertices a map is compared with a group element's exact map on (strided)
 
 
 def evaluate_mesh(mesh, sym, outdir, extra=(), timeout=600, binary=None, max_pairs=500):
@@ -71,3 +73,24 @@ def summarize(r):
     r["ranked_first"] = bool(r["median0"] <= RANKED_FIRST_MEDIAN)
     r["best_ok"] = bool(r["best_median"] <= RANKED_FIRST_MEDIAN)
     return r
+
+
+def match_elements(V, F, maps, elements, defined=None):
+    """For each map: (the name of the element of `elements` ({name: exact vertex map}) it is
+    nearest to, or None when its median geodesic error / sqrt(area) against every element
+    exceeds ELEMENT_FOUND_MEDIAN; that median), on ELEMENT_SAMPLE vertices evenly strided among
+    `defined` (default: every vertex)."""
+    solver = HeatGeodesics(V, F)
+    scale = np.sqrt(solver.area)
+    defined = np.arange(len(V)) if defined is None else np.asarray(defined)
+    sample = defined[np.linspace(0, len(defined) - 1, min(ELEMENT_SAMPLE, len(defined))).astype(np.int64)]
+    out = []
+    for T in maps:
+        field = solver.distances(np.asarray(T)[sample])  # row r: distance from T(sample[r])
+        best, best_err = None, np.inf
+        for name, G in elements.items():
+            err = float(np.median(field[np.arange(len(sample)), np.asarray(G)[sample]])) / scale
+            if err < best_err:
+                best, best_err = name, err
+        out.append((best if best_err <= ELEMENT_FOUND_MEDIAN else None, best_err))
+    return out

@@ -1,6 +1,7 @@
 // C++ unit tests of gisym's stages, run by ctest (scripts/test). No framework: each check prints
 // its name and the numbers it compared, and any failure makes the program exit non-zero.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -13,6 +14,9 @@
 #include <thread>
 #include <tuple>
 #include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include "gisym/correspondence.h"
 #include "gisym/edge_graph.h"
@@ -31,6 +35,7 @@
 #include "gisym/point_cloud_surface.h"
 #include "gisym/restricted_signature.h"
 #include "gisym/sign_sequence.h"
+#include "gisym/symmetry_group.h"
 #include "gisym/simplify_mesh.h"
 #include "gisym/validate_mesh.h"
 #include "../src/cgal_surface_mesh.h"
@@ -697,6 +702,83 @@ void test_parallel() {
         "all-pairs nearest: 700 queries among 1500 points, the same answers on 1 thread and on 4");
 }
 
+// classify_group on point groups given as 3x3 matrices (the closure of generators): the table
+// of products, each element's orientation (det) and whether it fixes a curve on a surface around
+// the origin (a plane mirror does: eigenvalue -1 once); the name and every order must come out.
+void test_group_names() {
+  using M3 = Eigen::Matrix3d;
+  const auto rotation = [](double angle, Eigen::Vector3d axis) { return M3(Eigen::AngleAxisd(angle, axis.normalized())); };
+  const auto mirror = [](Eigen::Vector3d n) { n.normalize(); return M3(M3::Identity() - 2 * n * n.transpose()); };
+  const auto same = [](const M3& a, const M3& b) { return (a - b).norm() < 1e-9; };
+  const auto classify = [&](const std::vector<M3>& generators) {
+    std::vector<M3> all{M3::Identity()};
+    for (size_t k = 0; k < all.size() && all.size() < 200; ++k)
+      for (const M3& g : generators) {
+        const M3 p = g * all[k];
+        if (std::none_of(all.begin(), all.end(), [&](const M3& e) { return same(e, p); })) all.push_back(p);
+      }
+    gisym::SymmetryGroup group;
+    const size_t n = all.size() - 1;  // the identity aside
+    group.product.assign(n, std::vector<int>(n, -2));
+    for (size_t i = 0; i < n; ++i) {
+      const M3& a = all[i + 1];
+      group.orientation.push_back(a.determinant() > 0 ? 1 : -1);
+      const Eigen::Vector3d eig = Eigen::SelfAdjointEigenSolver<M3>((a + a.transpose()) / 2).eigenvalues();
+      group.fixes_curve.push_back(a.determinant() < 0 && (a * a - M3::Identity()).norm() < 1e-9 && eig[1] > 0);
+      for (size_t j = 0; j < n; ++j)
+        for (size_t k = 0; k < all.size(); ++k)
+          if (same(a * all[j + 1], all[k])) group.product[i][j] = static_cast<int>(k) - 1;
+    }
+    gisym::classify_group(group);
+    return group;
+  };
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+  const M3 inversion = -M3::Identity();
+  std::vector<M3> cube;  // the 48 signed permutations
+  for (const auto& perm : std::vector<std::array<int, 3>>{{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {1, 0, 2}, {0, 2, 1}, {2, 1, 0}})
+    for (int signs = 0; signs < 8; ++signs) {
+      M3 m = M3::Zero();
+      for (int r = 0; r < 3; ++r) m(r, perm[static_cast<size_t>(r)]) = (signs >> r) & 1 ? -1 : 1;
+      cube.push_back(m);
+    }
+  std::vector<M3> cube_rotations, tetrahedral;
+  for (const M3& m : cube)
+    if (m.determinant() > 0) cube_rotations.push_back(m);
+  for (const M3& m : cube_rotations)  // T: the rotations of the cube with an even permutation
+    if (std::abs(m.cwiseAbs().trace() - 3) < 1e-9 || std::abs(m.cwiseAbs().trace()) < 1e-9) tetrahedral.push_back(m);
+  const std::vector<std::tuple<std::string, std::vector<M3>, int>> cases{
+      {"C1", {M3::Identity()}, 1},
+      {"Cs", {mirror(x)}, 2},
+      {"Ci", {inversion}, 2},
+      {"C5", {rotation(2 * M_PI / 5, z)}, 5},
+      {"C2v", {mirror(x), mirror(y)}, 4},
+      {"C3v", {rotation(2 * M_PI / 3, z), mirror(y)}, 6},
+      {"C8v", {rotation(M_PI / 4, z), mirror(y)}, 16},
+      {"C4h", {rotation(M_PI / 2, z), mirror(z)}, 8},
+      {"S4", {rotation(M_PI / 2, z) * mirror(z)}, 4},
+      {"D3", {rotation(2 * M_PI / 3, z), rotation(M_PI, x)}, 6},
+      {"D2h", {mirror(x), mirror(y), mirror(z)}, 8},
+      {"D6h", {rotation(M_PI / 3, z), mirror(y), mirror(z)}, 24},
+      {"D3d", {rotation(2 * M_PI / 3, z), rotation(M_PI, x), inversion}, 12},
+      {"T", tetrahedral, 12},
+      {"Th", [&] { auto g = tetrahedral; g.push_back(inversion); return g; }(), 24},
+      {"Td", [&] { auto g = tetrahedral; g.push_back(mirror(x + y)); return g; }(), 24},
+      {"O", cube_rotations, 24},
+      {"Oh", cube, 48},
+  };
+  for (const auto& [name, generators, order] : cases) {
+    const gisym::SymmetryGroup g = classify(generators);
+    check(g.closed && g.order() == order && g.name == name && std::count(g.orders.begin(), g.orders.end(), 0) == 0,
+          "symmetry group " + name + " (order " + std::to_string(order) + "): named " + g.name + ", order " +
+              std::to_string(g.order()));
+  }
+  // An incomplete table (a product missing) is not closed, and not named.
+  gisym::SymmetryGroup partial = classify({rotation(2 * M_PI / 3, z), mirror(y)});
+  partial.product[0][0] = -2;
+  gisym::classify_group(partial);
+  check(!partial.closed && partial.name == "unrecognised", "symmetry group with a product missing: not closed, unrecognised");
+}
+
 int main() {
   test_parallel();
   test_non_repeated();
@@ -745,6 +827,7 @@ int main() {
   test_fixed_region();
   test_edge_paths();
   test_point_cloud_surface();
+  test_group_names();
   std::printf("%d passed, %d failed\n", checks - failures, failures);
   return failures == 0 ? 0 : 1;
 }
