@@ -11,6 +11,7 @@
 
 import json
 
+import gisym
 import numpy as np
 import pytest
 
@@ -97,3 +98,11 @@ def kind_of(F, T):
     oriented = {tuple(f) for f in F} | {(f[1], f[2], f[0]) for f in F} | {(f[2], f[0], f[1]) for f in F}
     keeps = tuple(np.asarray(T)[F[0]]) in oriented
     return ("rotation" if keeps else "reflection" if order == 2 else "rotoreflection"), order
+
+
+def test_python_result_has_the_group():
+    sh, group, order = group_shapes.group_shape("star3")
+    result = gisym.detect((sh.V, sh.F), max_symmetries=2)
+    assert len(result.symmetries) == 2
+    assert (result.group["name"], result.group["order"]) == (group, order)
+    assert [e["file"] for e in result.group["elements"]][2:] == [None] * (order - 3)

@@ -654,8 +654,16 @@ class GroupSearch {
   // The elements found from `candidates` (ranked) and `seeds`, in the order found.
   std::vector<Element> elements(const std::vector<Candidate>& candidates, const std::vector<Eigen::VectorXi>& seeds) {
     const int most = std::max(gates_.options.max_group_order - 1, 0);
+    // The seeds, those that agree with an earlier one or with the identity left out.
     std::vector<Candidate> starts;
-    for (const Eigen::VectorXi& seed : seeds) starts.push_back(scores_.score(q_.signs_of(seed, q_.queries), "feature", seed));
+    for (const Eigen::VectorXi& seed : seeds) {
+      if (agreement_(identity_, seed, 1, same_reach) >= same_element ||
+          std::any_of(starts.begin(), starts.end(), [&](const Candidate& c) {
+            return agreement_(c.query_map, seed, 1, same_reach) >= same_element;
+          }))
+        continue;
+      starts.push_back(scores_.score(q_.signs_of(seed, q_.queries), "feature", seed));
+    }
     const std::vector<Candidate> from_seeds = refined(starts);
     // The retention gap counts from the best eligible map's.
     for (const auto* list : {&candidates, &from_seeds})
@@ -682,21 +690,29 @@ class GroupSearch {
         }
       old = n;
       if (products.empty()) break;
-      for (const Candidate& c : refined(products)) consider(c, most);
+      // A product refined into another map (one that does not agree with it) is not that product.
+      const std::vector<Candidate> refined_products = refined(products);
+      for (size_t k = 0; k < refined_products.size(); ++k)
+        if (agreement_(products[k].query_map, refined_products[k].query_map, 1, same_reach) >= same_element)
+          consider(refined_products[k], most);
       if (elements_.size() == n) break;
     }
     std::vector<Element> kept = std::move(elements_);
-    // A composition of two symmetries is one: while some composition is none of the elements,
-    // the element in the most such compositions is left out (of those, the least retention).
-    // Then the elements whose powers never reach the identity.
+    // A composition of two symmetries is one, and reverses orientation when just one of them
+    // does: while some composition is none of the elements, or of the other orientation, the
+    // element in the most such compositions is left out (of those, the least retention). Then
+    // the elements whose powers never reach the identity.
     for (;;) {
       std::vector<Candidate> maps;
       for (const Element& e : kept) maps.push_back(e.map);
       const SymmetryGroup g = group(maps);
       std::vector<int> missing(kept.size(), 0);
+      const auto orientation = [&](int k) { return k == -1 ? 1 : g.orientation[static_cast<size_t>(k)]; };
       for (size_t i = 0; i < kept.size(); ++i)
-        for (size_t j = 0; j < kept.size(); ++j)
-          if (g.product[i][j] == -2) ++missing[i], ++missing[j];
+        for (size_t j = 0; j < kept.size(); ++j) {
+          const int k = g.product[i][j];
+          if (k == -2 || orientation(k) != g.orientation[i] * g.orientation[j]) ++missing[i], ++missing[j];
+        }
       size_t worst = 0;
       for (size_t i = 1; i < kept.size(); ++i)
         if (missing[i] > missing[worst] || (missing[i] == missing[worst] && kept[i].map.retention < kept[worst].map.retention))

@@ -189,7 +189,9 @@ class Symmetry:
 
 
 class Result:
-    """What gisym.detect found: `symmetries` (best first), `report` (the dict of report.json),
+    """What gisym.detect found: `symmetries` (best first), `group` (the symmetry group they form:
+    report.json's "group", with its name, order, elements and composition table; every element
+    is listed, `symmetries` holds the first max_symmetries), `report` (the dict of report.json),
     `eigenvalues` (of the area-1 mesh solved on, ascending), `eigenvectors` (with
     detect(..., eigenvectors=True), else None), and save(dir).
 
@@ -205,6 +207,7 @@ class Result:
         self.eigenvectors: np.ndarray | None = run.eigenvectors if eigenvectors else None
         self.symmetries: list[Symmetry] = [Symmetry(entry, np.asarray(m))
                                            for entry, m in zip(self.report["symmetries"], run.maps)]
+        self.group: dict = self.report["group"]
         self.note: str = run.stray_note  # the components left out as stray, as the CLI notes them ("" if none)
 
     def save(self, dir: Union[str, os.PathLike]) -> None:
