@@ -363,8 +363,8 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
   // The symmetry group's search: maps compared by where they send the queries, and start maps
   // from correspondences of feature points (on the queries, as positions in `points`).
   const QueryMapAgreement query_map_agreement = [&](const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride,
-                                                    double reach) {
-    return query_region().agreement(image_vertices(a), image_vertices(b), stride, reach);
+                                                    bool wide) {
+    return query_region().agreement(image_vertices(a), image_vertices(b), stride, wide);
   };
   std::vector<Eigen::VectorXi> seed_maps;
   if (o.detection.max_group_order > 1)

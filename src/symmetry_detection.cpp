@@ -627,7 +627,8 @@ void refine_compose_pick(CandidatePool& pool, CandidateRefinement& refinement, c
 // least this share of the queries' area (QueryMapAgreement); a map is the identity where it
 // agrees with it so. Distinct elements agree on at most a third, two maps of one on nine tenths
 // (docs/method.md, "The symmetry group").
-constexpr double same_reach = 2, same_element = 0.5;
+constexpr bool wide_agreement = true;  // within twice the radius
+constexpr double same_element = 0.5;
 // A reflection fixes a curve: it moves a band of the queries (this share at least) by less than
 // the agreement's radius; a rotation moves only the queries near its poles so little.
 constexpr double fixed_curve_share = 0.03;
@@ -649,17 +650,20 @@ class GroupSearch {
 
   struct Element {
     Candidate map;
-    int candidate = -1;  // its index among the candidates it came from; -1: found here
+    int candidate = -1;   // its index among the candidates it came from; -1: found here
+    bool strong = false;  // the best symmetry picked before, a seed's map, or a composition of two strong ones
   };
-  // The elements found from `candidates` (ranked) and `seeds`, in the order found.
-  std::vector<Element> elements(const std::vector<Candidate>& candidates, const std::vector<Eigen::VectorXi>& seeds) {
+  // The elements found from `candidates` (ranked; those at `picked`, the symmetries picked
+  // before, first) and `seeds`, in the order found.
+  std::vector<Element> elements(const std::vector<Candidate>& candidates, const std::vector<int>& picked,
+                                const std::vector<Eigen::VectorXi>& seeds) {
     const int most = std::max(gates_.options.max_group_order - 1, 0);
     // The seeds, those that agree with an earlier one or with the identity left out.
     std::vector<Candidate> starts;
     for (const Eigen::VectorXi& seed : seeds) {
-      if (agreement_(identity_, seed, 1, same_reach) >= same_element ||
+      if (agreement_(identity_, seed, 1, wide_agreement) >= same_element ||
           std::any_of(starts.begin(), starts.end(), [&](const Candidate& c) {
-            return agreement_(c.query_map, seed, 1, same_reach) >= same_element;
+            return agreement_(c.query_map, seed, 1, wide_agreement) >= same_element;
           }))
         continue;
       starts.push_back(scores_.score(q_.signs_of(seed, q_.queries), "feature", seed));
@@ -670,38 +674,46 @@ class GroupSearch {
       for (const Candidate& c : *list)
         if (c.functional_map.size() > 0 && gates_.eligible(c)) lowest_retention_ = std::max(lowest_retention_, c.retention);
     lowest_retention_ -= gates_.options.max_retention_gap;
+    // The symmetries picked before passed the gates and their own retention gap; the first is
+    // the paper's answer.
+    for (const int k : picked) elements_.push_back({candidates[static_cast<size_t>(k)], k, k == picked.front()});
     for (size_t k = 0; k < candidates.size(); ++k) consider(candidates[k], most, static_cast<int>(k));
-    for (const Candidate& c : from_seeds) consider(c, most);
+    for (const Candidate& c : from_seeds) consider(c, most, -1, true);
     // Compositions: each round composes the pairs with an element found in the last one.
     for (size_t old = 0; static_cast<int>(elements_.size()) < most;) {
       const size_t n = elements_.size();
       std::vector<Candidate> products;
+      std::vector<bool> strong_products;
       for (size_t i = 0; i < n; ++i)
         for (size_t j = 0; j < n; ++j) {
           if (std::max(i, j) < old) continue;
           const Eigen::VectorXi p = compose(elements_[i].map.query_map, elements_[j].map.query_map);
           if (match(p) != -2) continue;
           const bool repeat = std::any_of(products.begin(), products.end(), [&](const Candidate& c) {
-            return agreement_(c.query_map, p, 1, same_reach) >= same_element;
+            return agreement_(c.query_map, p, 1, wide_agreement) >= same_element;
           });
           if (repeat) continue;
           products.push_back(scores_.score(q_.signs_of(p, q_.queries), "group-composition", p));
           products.back().orientation = elements_[i].map.orientation * elements_[j].map.orientation;
+          strong_products.push_back(elements_[i].strong && elements_[j].strong);
         }
       old = n;
       if (products.empty()) break;
       // A product refined into another map (one that does not agree with it) is not that product.
       const std::vector<Candidate> refined_products = refined(products);
       for (size_t k = 0; k < refined_products.size(); ++k)
-        if (agreement_(products[k].query_map, refined_products[k].query_map, 1, same_reach) >= same_element)
-          consider(refined_products[k], most);
+        if (agreement_(products[k].query_map, refined_products[k].query_map, 1, wide_agreement) >= same_element)
+          consider(refined_products[k], most, -1, strong_products[k]);
       if (elements_.size() == n) break;
     }
     std::vector<Element> kept = std::move(elements_);
     // A composition of two symmetries is one, and reverses orientation when just one of them
-    // does: while some composition is none of the elements, or of the other orientation, the
-    // element in the most such compositions is left out (of those, the least retention). Then
-    // the elements whose powers never reach the identity.
+    // does: while some composition is none of the elements, or of the other orientation, one
+    // element in such a composition is left out: a weak one before a strong one (the paper's
+    // answer, the seeds' maps and their compositions: the others are often mixtures of a
+    // symmetry with the identity on a region or a half-turn of a torso, which compose with each
+    // other), then the one in the most such compositions, then the last in the reported order
+    // (Gates::report_key). Then the elements whose powers never reach the identity.
     for (;;) {
       std::vector<Candidate> maps;
       for (const Element& e : kept) maps.push_back(e.map);
@@ -713,11 +725,15 @@ class GroupSearch {
           const int k = g.product[i][j];
           if (k == -2 || orientation(k) != g.orientation[i] * g.orientation[j]) ++missing[i], ++missing[j];
         }
-      size_t worst = 0;
-      for (size_t i = 1; i < kept.size(); ++i)
-        if (missing[i] > missing[worst] || (missing[i] == missing[worst] && kept[i].map.retention < kept[worst].map.retention))
-          worst = i;
-      if (!kept.empty() && missing[worst] > 0) {
+      const auto worse = [&](size_t i, size_t j) {  // whether element i is left out before j
+        if (kept[i].strong != kept[j].strong) return !kept[i].strong;
+        if (missing[i] != missing[j]) return missing[i] > missing[j];
+        return gates_.report_key(kept[i].map) < gates_.report_key(kept[j].map);
+      };
+      size_t worst = kept.size();
+      for (size_t i = 0; i < kept.size(); ++i)
+        if (missing[i] > 0 && (worst == kept.size() || worse(i, worst))) worst = i;
+      if (worst < kept.size()) {
         kept.erase(kept.begin() + static_cast<long>(worst));
         continue;
       }
@@ -738,7 +754,7 @@ class GroupSearch {
     g.match.assign(n, std::vector<double>(n, 0.0));
     for (size_t i = 0; i < n; ++i) {
       g.orientation.push_back(elements[i].orientation < 0 ? -1 : 1);
-      g.fixes_curve.push_back(agreement_(identity_, elements[i].query_map, 1, 1) >= fixed_curve_share);
+      g.fixes_curve.push_back(agreement_(identity_, elements[i].query_map, 1, false) >= fixed_curve_share);
       for (size_t j = 0; j < n; ++j)
         g.product[i][j] = match(compose(elements[i].query_map, elements[j].query_map), n,
                                 [&](size_t e) -> const Eigen::VectorXi& { return elements[e].query_map; }, &g.match[i][j]);
@@ -749,13 +765,13 @@ class GroupSearch {
 
  private:
   // Adds c to the elements when it is one (candidate: its index, or -1).
-  void consider(const Candidate& c, int most, int candidate = -1) {
+  void consider(const Candidate& c, int most, int candidate = -1, bool strong = false) {
     if (static_cast<int>(elements_.size()) >= most || c.functional_map.size() == 0 || !gates_.eligible(c) ||
         c.retention < lowest_retention_)
       return;
     for (Eigen::Index r = 0; r < c.query_map.size(); ++r)
       if (position_[static_cast<size_t>(c.query_map[r])] < 0) return;
-    if (match(c.query_map) == -2) elements_.push_back({c, candidate});
+    if (match(c.query_map) == -2) elements_.push_back({c, candidate, strong});
   }
   // Each candidate's refinements (one per first round), the better by the gates' ranking.
   std::vector<Candidate> refined(const std::vector<Candidate>& starts) {
@@ -786,18 +802,18 @@ class GroupSearch {
   // how well they agree.
   template <typename MapOf>
   int match(const Eigen::VectorXi& map, size_t count, const MapOf& map_of, double* share) const {
-    const double identity = agreement_(identity_, map, 1, same_reach);
+    const double identity = agreement_(identity_, map, 1, wide_agreement);
     if (share) *share = identity;
     if (identity >= same_element) return -1;
     // The element that agrees best on a few queries, then checked on all.
     int best = -2;
     double best_quick = 0;
     for (size_t e = 0; e < count; ++e) {
-      const double quick = agreement_(map_of(e), map, 8, same_reach);
+      const double quick = agreement_(map_of(e), map, 8, wide_agreement);
       if (quick > best_quick) best_quick = quick, best = static_cast<int>(e);
     }
     if (best < 0) return -2;
-    const double agree = agreement_(map_of(static_cast<size_t>(best)), map, 1, same_reach);
+    const double agree = agreement_(map_of(static_cast<size_t>(best)), map, 1, wide_agreement);
     if (share) *share = std::max(identity, agree);
     return agree >= same_element ? best : -2;
   }
@@ -903,12 +919,24 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   }
 
   // The symmetry group: every element found becomes a symmetry, of which max_symmetries are kept
-  // below, after their ordering.
+  // below, after their ordering: those picked above first (the paper's symmetries keep their
+  // places), then the others.
+  std::set<int> picked_first;
   const bool group_search = refining && agreement && options.max_group_order > 1;
   std::unique_ptr<GroupSearch> group;
   if (group_search) {
+    // The paper's answer first: the picked symmetry first in the reported order (below).
+    std::vector<int> picked = result.symmetries;
+    if (fixed_region && picked.size() > 1)
+      for (const int k : picked) {
+        Candidate& c = result.candidates[static_cast<size_t>(k)];
+        c.fixed_region = fixed_region(c.query_map);
+      }
+    const auto key = [&](int k) { return gates.report_key(result.candidates[static_cast<size_t>(k)]); };
+    std::stable_sort(picked.begin(), picked.end(), [&](int a, int b) { return key(a) > key(b); });
     group = std::make_unique<GroupSearch>(samples, scores, gates, refinement, options.refinement, agreement);
-    std::vector<GroupSearch::Element> elements = group->elements(result.candidates, seeds);
+    std::vector<GroupSearch::Element> elements = group->elements(result.candidates, picked, seeds);
+    picked_first.insert(result.symmetries.begin(), result.symmetries.end());
     result.symmetries.clear();
     for (GroupSearch::Element& e : elements) {
       result.symmetries.push_back(e.candidate >= 0 ? e.candidate : static_cast<int>(result.candidates.size()));
@@ -926,7 +954,10 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
         c.fixed_region = fixed_region(c.query_map);
       }
     const auto key = [&](int k) { return gates.report_key(result.candidates[static_cast<size_t>(k)]); };
-    std::stable_sort(result.symmetries.begin(), result.symmetries.end(), [&](int a, int b) { return key(a) > key(b); });
+    std::stable_sort(result.symmetries.begin(), result.symmetries.end(), [&](int a, int b) {
+      const bool first_a = picked_first.count(a) > 0, first_b = picked_first.count(b) > 0;
+      return first_a != first_b ? first_a : key(a) > key(b);
+    });
   }
   if (group) {
     std::vector<Candidate> ordered;

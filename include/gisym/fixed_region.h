@@ -20,19 +20,20 @@ class FixedRegion {
   FixedRegion(const EdgeGraph& graph, const std::vector<int>& samples, const Eigen::VectorXd& weights, double radius);
   // image[r] = T(samples[r]), a vertex index.
   double operator()(const Eigen::VectorXi& image) const;
-  // The share of the samples (area-weighted) where two maps agree: b[r] within `reach` radii
-  // (at most 2) of a[r], which must be a sample to agree. a = the samples themselves: the share a
-  // map b moves by less than that. With `stride` > 1, on every stride-th sample only (a quick test).
-  double agreement(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride = 1, double reach = 1) const;
+  // The share of the samples (area-weighted) where two maps agree: b[r] within the radius (with
+  // `wide`, twice the radius) of a[r], which must be a sample to agree. a = the samples
+  // themselves: the share a map b moves by less than that. With `stride` > 1, on every
+  // stride-th sample only (a quick test).
+  double agreement(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride = 1, bool wide = false) const;
 
  private:
-  bool near(int r, int v, double within) const;  // vertex v within `within` of sample r (at most 2 radii)
+  bool near(int r, int v, bool wide) const;  // vertex v within the radius (or twice it) of sample r
 
-  std::vector<std::vector<std::pair<int, double>>> near_vertices_;  // per sample, the vertices within 2 radii, by vertex
+  std::vector<std::vector<int>> near_vertices_;  // per sample, the vertices within the radius, sorted
+  std::vector<std::vector<int>> wide_vertices_;  // ... and the others within twice the radius
   std::vector<std::vector<int>> near_samples_;   // ... and the samples within the radius (positions)
   Eigen::VectorXd weights_;
   std::vector<int> position_;  // per vertex, its position among the samples (-1: not one)
-  double radius_;
 };
 
 }  // namespace gisym

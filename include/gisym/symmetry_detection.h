@@ -137,9 +137,9 @@ struct DetectionResult {
 using QueryMapDistortion = std::function<double(const Eigen::VectorXi& image)>;
 // The share of the queries in a region that a map given on them leaves in place; see FixedRegion.
 using QueryMapFixedRegion = std::function<double(const Eigen::VectorXi& image)>;
-// The share of the queries where two maps given on them agree within `reach` radii
-// (FixedRegion::agreement; the first map's images queries), on every stride-th query.
-using QueryMapAgreement = std::function<double(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride, double reach)>;
+// The share of the queries where two maps given on them agree within the radius, or with `wide`
+// twice it (FixedRegion::agreement; the first map's images queries), on every stride-th query.
+using QueryMapAgreement = std::function<double(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride, bool wide)>;
 
 // Runs sections 4.1 and 4.2 (negative eigenfunctions, coupling, groups), makes candidates from
 // the groups, their compositions, low-dimensional seeds and (optionally) the exhaustive search,
