@@ -676,7 +676,9 @@ class GroupSearch {
     lowest_retention_ -= gates_.options.max_retention_gap;
     // The symmetries picked before passed the gates and their own retention gap; the first is
     // the paper's answer.
-    for (const int k : picked) elements_.push_back({candidates[static_cast<size_t>(k)], k, k == picked.front()});
+    for (const int k : picked)
+      if (match(candidates[static_cast<size_t>(k)].query_map) == -2)
+        elements_.push_back({candidates[static_cast<size_t>(k)], k, k == picked.front()});
     for (size_t k = 0; k < candidates.size(); ++k) consider(candidates[k], most, static_cast<int>(k));
     for (const Candidate& c : from_seeds) consider(c, most, -1, true);
     // Compositions: each round composes the pairs with an element found in the last one.
