@@ -235,8 +235,13 @@ def validate_outputs(outdir, n_vertices, n_faces=None):
         assert all(measured_region) == (len(ranked) > 1) and len(set(measured_region)) == 1, measured_region
         ranking = [c["retention"] - penalty * (c["fixed_region"] if c["fixed_region"] >= 0 else c["fixed_share"])
                    for c in ranked]
-        assert ranking == sorted(ranking, reverse=True), \
-            "symmetries not ranked by retention - fixed-share-penalty * fixed region: %s" % ranking
+        # The sign sequences' symmetries first, then those of the group search only, each part ranked.
+        found_later = [s.get("group_search_only", False) for s in syms]
+        assert found_later == sorted(found_later), found_later
+        for part in (False, True):
+            keys = [k for k, later in zip(ranking, found_later) if later == part]
+            assert keys == sorted(keys, reverse=True), \
+                "symmetries not ranked by retention - fixed-share-penalty * fixed region: %s" % ranking
         gap = rep["options"]["max-retention-gap"]
         best = max(s["retention"] for s in syms)
         assert all(s["retention"] >= best - gap - 1e-12 for s in syms), \

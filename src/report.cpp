@@ -1,5 +1,6 @@
 #include "gisym/report.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -317,6 +318,8 @@ std::string report_json(const DetectReport& r, const DetectOptions& options) {
            ", \"candidate\": " + std::to_string(s.candidate) + ", \"sign_sequence\": " + quote(to_string(s.signs)) +
            ", \"energy\": " + num(s.energy) + ", \"score\": " + num(s.score) + ", \"consistency\": " + num(s.consistency) +
            ", \"retention\": " + num(s.retention) + ", \"refined\": " + boolean(s.refined) + ", \"orientation\": " + quote(orientation_word(s.orientation)) + ", \"distortion\": " + num(s.distortion) + ", \"fixed_share\": " + num(s.fixed_share) + ", \"involution_share\": " + num(s.involution_share) +
+           ", \"group_search_only\": " +
+           boolean(r.detection.group_searched && std::count(r.detection.sign_picks.begin(), r.detection.sign_picks.end(), s.candidate) == 0) +
            ", \"margins\": " + object(r.detection.margins[id]) + "}";
   }) << ",\n";
   j << "  \"group\": " << group_json(r) << ",\n";

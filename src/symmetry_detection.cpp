@@ -939,6 +939,7 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     group = std::make_unique<GroupSearch>(samples, scores, gates, refinement, options.refinement, agreement);
     std::vector<GroupSearch::Element> elements = group->elements(result.candidates, picked, seeds);
     picked_first.insert(result.symmetries.begin(), result.symmetries.end());
+    result.sign_picks = result.symmetries;
     result.symmetries.clear();
     for (GroupSearch::Element& e : elements) {
       result.symmetries.push_back(e.candidate >= 0 ? e.candidate : static_cast<int>(result.candidates.size()));

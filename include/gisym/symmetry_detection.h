@@ -130,6 +130,9 @@ struct DetectionResult {
   // `symmetries` holds the first max_symmetries.
   SymmetryGroup group;
   bool group_searched = false;
+  // ... and the candidates the sign sequences' steps picked, which `symmetries` lists first (each
+  // part in the reported order); the others were found by the group search only.
+  std::vector<int> sign_picks;
 };
 
 // The geodesic distortion of a map given on the queries (image[r] = T(queries[r])); see
