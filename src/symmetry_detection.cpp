@@ -929,13 +929,13 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   if (group_search) {
     // The paper's answer first: the picked symmetry first in the reported order (below).
     std::vector<int> picked = result.symmetries;
-    if (fixed_region && picked.size() > 1)
-      for (const int k : picked) {
-        Candidate& c = result.candidates[static_cast<size_t>(k)];
-        c.fixed_region = fixed_region(c.query_map);
-      }
-    const auto key = [&](int k) { return gates.report_key(result.candidates[static_cast<size_t>(k)]); };
-    std::stable_sort(picked.begin(), picked.end(), [&](int a, int b) { return key(a) > key(b); });
+    std::map<int, double> key;  // measured on copies: the report's fixed regions are the reported symmetries'
+    for (const int k : picked) {
+      Candidate c = result.candidates[static_cast<size_t>(k)];
+      if (fixed_region && picked.size() > 1) c.fixed_region = fixed_region(c.query_map);
+      key[k] = gates.report_key(c);
+    }
+    std::stable_sort(picked.begin(), picked.end(), [&](int a, int b) { return key[a] > key[b]; });
     group = std::make_unique<GroupSearch>(samples, scores, gates, refinement, options.refinement, agreement);
     std::vector<GroupSearch::Element> elements = group->elements(result.candidates, picked, seeds);
     picked_first.insert(result.symmetries.begin(), result.symmetries.end());
