@@ -929,13 +929,13 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
   if (group_search) {
     // The paper's answer first: the picked symmetry first in the reported order (below).
     std::vector<int> picked = result.symmetries;
-    std::map<int, double> key;  // measured on copies: the report's fixed regions are the reported symmetries'
-    for (const int k : picked) {
-      Candidate c = result.candidates[static_cast<size_t>(k)];
-      if (fixed_region && picked.size() > 1) c.fixed_region = fixed_region(c.query_map);
-      key[k] = gates.report_key(c);
-    }
-    std::stable_sort(picked.begin(), picked.end(), [&](int a, int b) { return key[a] > key[b]; });
+    if (fixed_region && picked.size() > 1)
+      for (const int k : picked) {
+        Candidate& c = result.candidates[static_cast<size_t>(k)];
+        c.fixed_region = fixed_region(c.query_map);
+      }
+    const auto key = [&](int k) { return gates.report_key(result.candidates[static_cast<size_t>(k)]); };
+    std::stable_sort(picked.begin(), picked.end(), [&](int a, int b) { return key(a) > key(b); });
     group = std::make_unique<GroupSearch>(samples, scores, gates, refinement, options.refinement, agreement);
     std::vector<GroupSearch::Element> elements = group->elements(result.candidates, picked, seeds);
     picked_first.insert(result.symmetries.begin(), result.symmetries.end());
@@ -970,6 +970,10 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     if (static_cast<int>(result.symmetries.size()) > options.max_symmetries) result.symmetries.resize(static_cast<size_t>(options.max_symmetries));
   }
   for (const int k : result.symmetries) result.candidates[static_cast<size_t>(k)].kept = true;
+  // A fixed region is reported for the symmetries reported among several only (the group search
+  // measured the symmetries picked before it).
+  for (Candidate& c : result.candidates)
+    if (!c.kept || result.symmetries.size() < 2) c.fixed_region = -1;
   result.margins = gate_margins(result, samples, gates);
   if (refining)  // the unrefined pool too, for the report
     for (const Candidate& c : gates.ranked(pool.list())) result.candidates.push_back(c);
