@@ -59,41 +59,46 @@ FeatureSeeds feature_seeds(const EdgeGraph& graph, const Eigen::MatrixXd& basis,
     return std::abs(a - b) <= options.signature_tolerance * std::max(a, b);
   };
   const double tol = options.distance_tolerance;
-  // The anchors: the first feature and its two nearest.
-  std::vector<int> by_distance(static_cast<size_t>(m));
-  std::iota(by_distance.begin(), by_distance.end(), 0);
-  std::stable_sort(by_distance.begin(), by_distance.end(), [&](int i, int j) { return d(0, i) < d(0, j); });
-  const int anchors[3] = {0, by_distance[1], by_distance[2]};
-  // Each correspondence of the anchors, extended to the features that fit it: feature i goes to
-  // the feature whose distances to the anchors' images are nearest to i's to the anchors.
+  // Each correspondence of a triple of anchors (a feature and its two nearest; every feature in
+  // turn, so that one without a counterpart does not hide the rest), extended to the features
+  // that fit it: feature i goes to the feature whose distances to the anchors' images are
+  // nearest to i's to the anchors.
   std::map<std::vector<int>, double> correspondences;  // feature -> its image (-1: none), and the misfit
-  for (int a = 0; a < m; ++a)
-    for (int b = 0; b < m; ++b)
-      for (int c = 0; c < m; ++c) {
-        const int image[3] = {a, b, c};
-        if (a == b || b == c || a == c) continue;
-        bool fits = true;
-        for (int s = 0; s < 3 && fits; ++s) {
-          fits = alike(anchors[s], image[s]);
-          for (int t = s + 1; t < 3 && fits; ++t) fits = std::abs(d(anchors[s], anchors[t]) - d(image[s], image[t])) <= tol;
-        }
-        if (!fits) continue;
-        std::vector<int> pi(static_cast<size_t>(m), -1);
-        double misfit = 0;
-        for (int i = 0; i < m; ++i) {
-          double best = 3 * tol;
-          for (int k = 0; k < m; ++k) {
-            if (!alike(i, k)) continue;
-            double cost = 0;
-            for (int s = 0; s < 3; ++s) cost += std::abs(d(i, anchors[s]) - d(k, image[s]));
-            if (cost <= best) best = cost, pi[static_cast<size_t>(i)] = k;
+  std::vector<int> by_distance(static_cast<size_t>(m));
+  for (int first = 0; first < m; ++first) {
+    std::iota(by_distance.begin(), by_distance.end(), 0);
+    std::stable_sort(by_distance.begin(), by_distance.end(), [&](int i, int j) { return d(first, i) < d(first, j); });
+    const int anchors[3] = {first, by_distance[1], by_distance[2]};
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b)
+        for (int c = 0; c < m; ++c) {
+          const int image[3] = {a, b, c};
+          if (a == b || b == c || a == c) continue;
+          bool fits = true;
+          for (int s = 0; s < 3 && fits; ++s) {
+            fits = alike(anchors[s], image[s]);
+            for (int t = s + 1; t < 3 && fits; ++t) fits = std::abs(d(anchors[s], anchors[t]) - d(image[s], image[t])) <= tol;
           }
-          if (pi[static_cast<size_t>(i)] >= 0) misfit += best;
+          if (!fits) continue;
+          std::vector<int> pi(static_cast<size_t>(m), -1);
+          double misfit = 0;
+          for (int i = 0; i < m; ++i) {
+            double best = 3 * tol;
+            for (int k = 0; k < m; ++k) {
+              if (!alike(i, k)) continue;
+              double cost = 0;
+              for (int s = 0; s < 3; ++s) cost += std::abs(d(i, anchors[s]) - d(k, image[s]));
+              if (cost <= best) best = cost, pi[static_cast<size_t>(i)] = k;
+            }
+            if (pi[static_cast<size_t>(i)] >= 0) misfit += best;
+          }
+          bool identity = true;
+          for (int i = 0; i < m; ++i) identity = identity && pi[static_cast<size_t>(i)] == i;
+          if (identity) continue;
+          const auto [at, inserted] = correspondences.emplace(pi, misfit);
+          if (!inserted) at->second = std::min(at->second, misfit);
         }
-        bool identity = true;
-        for (int i = 0; i < m; ++i) identity = identity && pi[static_cast<size_t>(i)] == i;
-        if (!identity) correspondences.emplace(pi, misfit);
-      }
+  }
   std::vector<std::pair<double, std::vector<int>>> ranked;
   for (const auto& [pi, misfit] : correspondences) ranked.emplace_back(misfit, pi);
   std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first < y.first; });

@@ -61,12 +61,18 @@ double sorted_eigenpairs(const Eigen::SparseMatrix<double>& K, const Eigen::Vect
     if (v[arg] < 0) v = -v;
     evecs.col(k) = v;
   }
-  const Eigen::MatrixXd Kphi = symmetric_product(K, evecs);
+  // The residuals in blocks of columns, so that K phi's temporaries stay a few vectors wide.
+  constexpr Eigen::Index block = 16;
   double max_residual = 0;
-  for (Eigen::Index k = 0; k < count; ++k) {
-    const Eigen::VectorXd Mv = A.cwiseProduct(evecs.col(k));
-    const double residual = (Kphi.col(k) - evals[k] * Mv).norm() / ((std::abs(evals[k]) + 1.0) * Mv.norm());
-    max_residual = std::max(max_residual, residual);
+  for (Eigen::Index first = 0; first < count; first += block) {
+    const Eigen::Index width = std::min(block, count - first);
+    const Eigen::MatrixXd Kphi = symmetric_product(K, evecs.middleCols(first, width));
+    for (Eigen::Index c = 0; c < width; ++c) {
+      const Eigen::Index k = first + c;
+      const Eigen::VectorXd Mv = A.cwiseProduct(evecs.col(k));
+      const double residual = (Kphi.col(c) - evals[k] * Mv).norm() / ((std::abs(evals[k]) + 1.0) * Mv.norm());
+      max_residual = std::max(max_residual, residual);
+    }
   }
   return max_residual;
 }

@@ -71,7 +71,7 @@ MemoryEstimate estimate_memory(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
     // The cotangent solve runs beside K.
     e.solve = basis_pairs > 0 ? std::max(12 * e.laplacian_nonzeros + cotan.bytes, cotan_vectors + own.bytes) : own.bytes;
   }
-  const double process = 12.0 * (1 << 20);      // code, libraries, and allocator arenas
+  const double process = 20.0 * (1 << 20);      // code, libraries, BLAS buffers, allocator arenas (docs/method.md)
   const double mesh = 200 * n + 120 * faces;   // the input as read, validated, and its processed copy
   e.total = process + mesh + std::max(e.assembly, e.solve);
   return e;

@@ -22,9 +22,10 @@ struct FeatureSeedOptions {
   // ... of the signature at time t = this / lambda_1 (lambda_1 the first non-zero eigenvalue).
   double heat_time = 1.0;
   // Features correspond when their signatures differ by at most this share of the larger ...
-  double signature_tolerance = 0.1;
-  // ... and their edge-path distances to corresponding features by at most this.
-  double distance_tolerance = 0.04;
+  double signature_tolerance = 0.15;
+  // ... and their edge-path distances to corresponding features by at most this (both wide
+  // enough for the mirror of a scanned or posed shape: docs/method.md, "The symmetry group").
+  double distance_tolerance = 0.06;
   // At most this many start maps (the most consistent correspondences first).
   int max_seeds = 96;
 };
@@ -36,7 +37,7 @@ struct FeatureSeeds {
 
 // graph: the mesh's edges (area 1); basis: #V x K eigenfunctions (A-orthonormal, non-constant,
 // ascending eigenvalues `eigenvalues`); on: the vertices the start maps are given on. Anchors
-// are the first feature and its two nearest; each correspondence of the three that keeps the
+// are each feature and its two nearest; each correspondence of three anchors that keeps the
 // signatures and the distances (within the tolerances) is extended to every feature it fits,
 // and maps a vertex of `on` to the vertex of `on` whose distances to the corresponding features
 // are nearest to its own. The identity's correspondence is left out.
