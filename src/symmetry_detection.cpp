@@ -717,8 +717,8 @@ class GroupSearch {
     // other), then the one in the most such compositions, then the last in the reported order
     // (Gates::report_key). Then the elements whose powers never reach the identity.
     for (;;) {
-      std::vector<Candidate> maps;
-      for (const Element& e : kept) maps.push_back(e.map);
+      std::vector<const Candidate*> maps;
+      for (const Element& e : kept) maps.push_back(&e.map);
       const SymmetryGroup g = group(maps);
       std::vector<int> missing(kept.size(), 0);
       const auto orientation = [&](int k) { return k == -1 ? 1 : g.orientation[static_cast<size_t>(k)]; };
@@ -749,17 +749,17 @@ class GroupSearch {
   }
 
   // The group of `elements` (in that order): products, orders, name.
-  SymmetryGroup group(const std::vector<Candidate>& elements) const {
+  SymmetryGroup group(const std::vector<const Candidate*>& elements) const {
     SymmetryGroup g;
     const size_t n = elements.size();
     g.product.assign(n, std::vector<int>(n, -2));
     g.match.assign(n, std::vector<double>(n, 0.0));
     for (size_t i = 0; i < n; ++i) {
-      g.orientation.push_back(elements[i].orientation < 0 ? -1 : 1);
-      g.fixes_curve.push_back(agreement_(identity_, elements[i].query_map, 1, false) >= fixed_curve_share);
+      g.orientation.push_back(elements[i]->orientation < 0 ? -1 : 1);
+      g.fixes_curve.push_back(agreement_(identity_, elements[i]->query_map, 1, false) >= fixed_curve_share);
       for (size_t j = 0; j < n; ++j)
-        g.product[i][j] = match(compose(elements[i].query_map, elements[j].query_map), n,
-                                [&](size_t e) -> const Eigen::VectorXi& { return elements[e].query_map; }, &g.match[i][j]);
+        g.product[i][j] = match(compose(elements[i]->query_map, elements[j]->query_map), n,
+                                [&](size_t e) -> const Eigen::VectorXi& { return elements[e]->query_map; }, &g.match[i][j]);
     }
     classify_group(g);
     return g;
@@ -963,8 +963,8 @@ DetectionResult detect_symmetries(const Eigen::MatrixXd& signature, const Eigen:
     });
   }
   if (group) {
-    std::vector<Candidate> ordered;
-    for (const int k : result.symmetries) ordered.push_back(result.candidates[static_cast<size_t>(k)]);
+    std::vector<const Candidate*> ordered;
+    for (const int k : result.symmetries) ordered.push_back(&result.candidates[static_cast<size_t>(k)]);
     result.group = group->group(ordered);
     result.group.elements = result.symmetries;
     if (static_cast<int>(result.symmetries.size()) > options.max_symmetries) result.symmetries.resize(static_cast<size_t>(options.max_symmetries));
