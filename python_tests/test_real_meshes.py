@@ -170,6 +170,32 @@ def test_mixtures_become_the_mirror(gisym_bin, data_dir, tmp_path, mesh_id, min_
     assert r["within05"] >= min_within, "symmetry-0: %.1f%% of pairs within 0.05" % (100 * r["within05"])
 
 
+@pytest.mark.parametrize("mesh_id", ["shrec07_bim/89.off", "shrec07_bim/93.off"])
+def test_feature_seeds_find_the_ants_mirror(gisym_bin, data_dir, tmp_path, mesh_id):
+    """SHREC'07 ants: no sign sequence gives their left-right map (89: no symmetry reported
+    without the group search; 93: a wrong map, 43% of the pairs within 0.05 * sqrt(area)). The
+    group search's feature seeds do, from every feature as an anchor (93: the strongest one has no
+    counterpart among the maxima) with the tolerances that cover a scanned shape's asymmetry (89:
+    its mirror leg tips differ by 12% in signature). Measured: median error 0.012 and 0.010, 81%
+    and 100% of the pairs within 0.05; required: a reflection, median within 0.05 (4x margin),
+    at least 60% of the pairs (4 of 21 pairs of margin), and without the group search
+    (--max-group-order 0) nothing or a symmetry-0 at least 15 points worse (CLEARLY_WORSE)."""
+    mesh = data_dir / mesh_id
+    sym = data_dir / mesh_id.replace(".off", ".sym.txt")
+    if not mesh.is_file() or not sym.is_file():
+        pytest.skip("%s or its ground truth not found" % mesh)
+    seeded = evaluate_mesh(mesh, sym, tmp_path / "seeded", timeout=300, binary=gisym_bin)
+    plain = evaluate_mesh(mesh, sym, tmp_path / "plain", extra=("--max-group-order", "0"), timeout=300, binary=gisym_bin)
+    assert seeded["ok"] and plain["ok"], (seeded["error"], plain["error"])
+    assert clearly_worse(plain, seeded), "as good without the group search: %.1f%%" % (100 * plain["within05"])
+    rep = json.loads((tmp_path / "seeded" / "report.json").read_text())
+    print("%s: symmetry-0 %s, median %.3f, within 0.05: %.1f%%"
+          % (mesh_id, rep["symmetries"][0]["orientation"], seeded["median0"], 100 * seeded["within05"]))
+    assert rep["symmetries"][0]["orientation"] == "reflection"
+    assert seeded["median0"] <= 0.05, "symmetry-0 median error %.3f" % seeded["median0"]
+    assert seeded["within05"] >= 0.60, "symmetry-0: %.1f%% of pairs within 0.05" % (100 * seeded["within05"])
+
+
 @pytest.mark.parametrize("mesh_id", ["tosca_bcicp_5k_iso/cat5.off", "tosca_bcicp_5k_iso/michael18.off"])
 def test_pair_rotation_unmixes_eigenfunctions(gisym_bin, data_dir, tmp_path, mesh_id):
     """TOSCA-5k cat5 and michael18 under Belkin-Sun-Wang: two eigenfunctions of close eigenvalues
