@@ -354,7 +354,8 @@ DetectReport Detector::run(const std::string& path, const VertexView& V_in, cons
   const auto query_region = [&]() -> const FixedRegion& {
     if (!fixed_region)
       fixed_region = std::make_unique<FixedRegion>(geodesic.graph(), query_vertices, A(query_vertices),
-                                                   2.0 / std::sqrt(static_cast<double>(query_vertices.size())));
+                                                   2.0 / std::sqrt(static_cast<double>(query_vertices.size())),
+                                                   o.detection.max_group_order > 1);
     return *fixed_region;
   };
   const QueryMapFixedRegion query_map_fixed_region = [&](const Eigen::VectorXi& image) {

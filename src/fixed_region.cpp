@@ -1,19 +1,21 @@
 #include "gisym/fixed_region.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace gisym {
 
 FixedRegion::FixedRegion(const EdgeGraph& graph, const std::vector<int>& samples, const Eigen::VectorXd& weights,
-                         double radius)
-    : near_vertices_(samples.size()), wide_vertices_(samples.size()), near_samples_(samples.size()), weights_(weights) {
+                         double radius, bool wide)
+    : near_vertices_(samples.size()), wide_vertices_(samples.size()), near_samples_(samples.size()), weights_(weights),
+      wide_(wide) {
   int vertices = 0;
   for (const int v : samples) vertices = std::max(vertices, v + 1);
   position_.assign(static_cast<size_t>(vertices), -1);
   for (size_t r = 0; r < samples.size(); ++r) position_[static_cast<size_t>(samples[r])] = static_cast<int>(r);
   std::vector<std::pair<int, double>> reached;
   for (size_t r = 0; r < samples.size(); ++r) {
-    graph.within(samples[r], 2 * radius, reached);
+    graph.within(samples[r], (wide ? 2 : 1) * radius, reached);
     for (const auto& [v, d] : reached) {
       (d < radius ? near_vertices_ : wide_vertices_)[r].push_back(v);
       if (d < radius && v < vertices && position_[static_cast<size_t>(v)] >= 0)
@@ -42,6 +44,7 @@ double FixedRegion::operator()(const Eigen::VectorXi& image) const {
 }
 
 double FixedRegion::agreement(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride, bool wide) const {
+  if (wide && !wide_) throw std::logic_error("FixedRegion::agreement: within twice the radius of a region built without it");
   double agree = 0, total = 0;
   for (Eigen::Index r = 0; r < a.size(); r += std::max(stride, 1)) {
     total += weights_[r];

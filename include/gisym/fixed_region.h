@@ -16,14 +16,16 @@ namespace gisym {
 // the samples on (or, on a subsample, next to) the plane of a correct reflection.
 class FixedRegion {
  public:
-  // graph: the mesh's edges; samples: vertex indices; weights: their areas; radius: in the mesh's units.
-  FixedRegion(const EdgeGraph& graph, const std::vector<int>& samples, const Eigen::VectorXd& weights, double radius);
+  // graph: the mesh's edges; samples: vertex indices; weights: their areas; radius: in the mesh's
+  // units; wide: whether agreement() will be asked within twice the radius (balls of 4x the area).
+  FixedRegion(const EdgeGraph& graph, const std::vector<int>& samples, const Eigen::VectorXd& weights, double radius,
+              bool wide = true);
   // image[r] = T(samples[r]), a vertex index.
   double operator()(const Eigen::VectorXi& image) const;
   // The share of the samples (area-weighted) where two maps agree: b[r] within the radius (with
   // `wide`, twice the radius) of a[r], which must be a sample to agree. a = the samples
   // themselves: the share a map b moves by less than that. With `stride` > 1, on every
-  // stride-th sample only (a quick test).
+  // stride-th sample only (a quick test). `wide` needs a FixedRegion built wide.
   double agreement(const Eigen::VectorXi& a, const Eigen::VectorXi& b, int stride = 1, bool wide = false) const;
 
  private:
@@ -33,6 +35,7 @@ class FixedRegion {
   std::vector<std::vector<int>> wide_vertices_;  // ... and the others within twice the radius
   std::vector<std::vector<int>> near_samples_;   // ... and the samples within the radius (positions)
   Eigen::VectorXd weights_;
+  bool wide_;
   std::vector<int> position_;  // per vertex, its position among the samples (-1: not one)
 };
 
