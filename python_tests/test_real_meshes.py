@@ -201,7 +201,8 @@ def test_pair_rotation_unmixes_eigenfunctions(gisym_bin, data_dir, tmp_path, mes
     """TOSCA-5k cat5 and michael18 under Belkin-Sun-Wang: two eigenfunctions of close eigenvalues
     mix (cat5: coordinates 4 and 5, 7% apart; michael18: 0 and 1, 25% apart), neither passes the
     E_i test, and without pair rotations (--pair-gap 0; and without the collapse-stop rescue,
-    which then reports partial or wrong maps: 45.7% and 26.5% of the pairs) no symmetry was
+    which then reports partial or wrong maps: 45.7% and 26.5% of the pairs, and without the group
+    search, whose feature seeds find michael18's mirror on their own: 72.2%) no symmetry was
     reported. With them the pair is rotated and the left-right symmetry comes first: measured
     93.7% and 77.3% of the pairs within 0.05 * sqrt(area); required: median error within 0.10
     and at least 70%, and without them nothing or a symmetry-0 at least 15 points worse
@@ -211,7 +212,8 @@ def test_pair_rotation_unmixes_eigenfunctions(gisym_bin, data_dir, tmp_path, mes
     if not mesh.is_file() or not sym.is_file():
         pytest.skip("%s or its ground truth not found" % mesh)
     rotated = evaluate_mesh(mesh, sym, tmp_path / "rotated", timeout=300, binary=gisym_bin)
-    plain = evaluate_mesh(mesh, sym, tmp_path / "plain", extra=("--pair-gap", "0", "--rescue-collapse-stop", "0"),
+    plain = evaluate_mesh(mesh, sym, tmp_path / "plain",
+                          extra=("--pair-gap", "0", "--rescue-collapse-stop", "0", "--max-group-order", "0"),
                           timeout=300, binary=gisym_bin)
     assert rotated["ok"] and plain["ok"], (rotated["error"], plain["error"])
     reports = [json.loads((tmp_path / d / "report.json").read_text()) for d in ("rotated", "plain")]
