@@ -174,8 +174,8 @@ def test_mixtures_become_the_mirror(gisym_bin, data_dir, tmp_path, mesh_id, min_
 def test_feature_seeds_find_the_ants_mirror(gisym_bin, data_dir, tmp_path, mesh_id):
     """SHREC'07 ants: no sign sequence gives their left-right map (89: no symmetry reported
     without the group search; 93: a wrong map, 43% of the pairs within 0.05 * sqrt(area)). The
-    group search's feature seeds do, from every feature as an anchor (93: the strongest one has no
-    counterpart among the maxima) with the tolerances that cover a scanned shape's asymmetry (89:
+    group search's feature seeds do, from every feature as an anchor (93: one of the strongest
+    feature's two nearest has no counterpart among the maxima) with the tolerances that cover a scanned shape's asymmetry (89:
     its mirror leg tips differ by 12% in signature). Measured: median error 0.012 and 0.010, 81%
     and 100% of the pairs within 0.05; required: a reflection, median within 0.05 (4x margin),
     at least 60% of the pairs (4 of 21 pairs of margin), and without the group search
